@@ -146,5 +146,39 @@ fn simulation(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, modes, responses, simulation);
+/// One variant of the population sweep (issue 7, case 3): every stiffness
+/// and damping of `seated7` × U(0.8, 1.2), modes + 200-point apparent mass.
+fn sweep(c: &mut Criterion) {
+    use bodyvib_core::sweep::{Sweep, Vary, parameters_of, variant};
+    let model = presets::load("seated7").unwrap();
+    let mut p = parameters_of(&model, false);
+    p.extend(parameters_of(&model, true));
+    let vary: Vec<Vary> = p
+        .into_iter()
+        .map(|parameter| Vary {
+            parameter,
+            lo: 0.8,
+            hi: 1.2,
+        })
+        .collect();
+    let f = grid(0.3, 20.0, 200, Spacing::Log).unwrap();
+    let sweep = Sweep::new(&model, &vary, 1, &f).unwrap();
+    let mut g = c.benchmark_group("seated7 sweep: one variant");
+    let mut i = 0;
+    g.bench_function("fast path (affine parts, batched direct solves)", |b| {
+        b.iter(|| {
+            i += 1;
+            sweep.variant(black_box(i)).unwrap()
+        })
+    });
+    g.bench_function("general path (every expression, modal plan)", |b| {
+        b.iter(|| {
+            i += 1;
+            variant(&model, &vary, 1, black_box(i), &f).unwrap()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, modes, responses, simulation, sweep);
 criterion_main!(benches);

@@ -1,12 +1,13 @@
 //! `sweep`: variants of a model in parallel, one CSV row each.
 
+use std::fmt::Write;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{Result, anyhow, bail};
 use bodyvib_core::Model;
 use bodyvib_core::frf::{Spacing, grid};
-use bodyvib_core::sweep::{Variant, Vary, parameters_of, variant};
+use bodyvib_core::sweep::{Sweep, Variant, Vary, parameters_of};
 use rayon::prelude::*;
 
 use super::{in_model, load};
@@ -88,17 +89,19 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let n_modes = in_model(&args.model, bodyvib_core::modal::undamped_modes(&sys))?
         .modes
         .len();
+    let sweep = Sweep::new(&model, &vary, args.seed, &f)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()?;
     let done = AtomicU64::new(0);
     let progress = Mutex::new(Progress::new(&format!("sweep {}", args.model)));
     let total = args.samples as u64;
-    let rows: Vec<Variant> = pool.install(|| {
+    // Each row is formatted where it is computed, in parallel.
+    let rows: Vec<String> = pool.install(|| {
         (0..args.samples)
             .into_par_iter()
             .map(|i| {
-                let r = variant(&model, &vary, args.seed, i, &f);
+                let r = sweep.variant(i).map(|v| row(&v, n_modes));
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 if (d.is_multiple_of(64) || d == total)
                     && let Ok(mut p) = progress.lock()
@@ -109,30 +112,43 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             })
             .collect::<Result<Vec<_>, _>>()
     })?;
-    let mut csv = String::from("variant");
+    let mut csv = String::with_capacity(64 + rows.iter().map(String::len).sum::<usize>());
+    csv.push_str("variant");
     for v in &vary {
         csv.push(',');
         csv.push_str(&model.parameters[v.parameter].name);
     }
     for k in 1..=n_modes {
-        csv.push_str(&format!(",f{k}_hz"));
+        write!(csv, ",f{k}_hz")?;
     }
     csv.push_str(",apparent_mass_peak_hz,apparent_mass_peak_kg\n");
-    for r in &rows {
-        csv.push_str(&r.index.to_string());
-        for v in &r.values {
-            csv.push_str(&format!(",{v:e}"));
-        }
-        for k in 0..n_modes {
-            match r.frequencies_hz.get(k) {
-                Some(f) => csv.push_str(&format!(",{f:.9e}")),
-                None => csv.push(','),
-            }
-        }
-        csv.push_str(&format!(
-            ",{:.6e},{:.6e}\n",
-            r.peak_hz, r.peak_apparent_mass
-        ));
-    }
+    rows.iter().for_each(|r| csv.push_str(r));
     emit(args.out.output.as_deref(), &csv)
+}
+
+/// One CSV row: the index, the varied parameters' values in their shortest
+/// exact form (ryu; `format!` took a fifth of a 10 000-variant sweep), the
+/// natural frequencies to ten digits and the apparent-mass peak to seven.
+fn row(r: &Variant, n_modes: usize) -> String {
+    let mut line = String::with_capacity(32 * (r.values.len() + n_modes + 3));
+    let mut shortest = ryu::Buffer::new();
+    // write! into the string: no allocation per number. Writing to a
+    // String cannot fail.
+    let _ = write!(line, "{}", r.index);
+    for &v in &r.values {
+        line.push(',');
+        line.push_str(if v.is_finite() {
+            shortest.format_finite(v)
+        } else {
+            "NaN"
+        });
+    }
+    for k in 0..n_modes {
+        let _ = match r.frequencies_hz.get(k) {
+            Some(f) => write!(line, ",{f:.9e}"),
+            None => write!(line, ","),
+        };
+    }
+    let _ = writeln!(line, ",{:.6e},{:.6e}", r.peak_hz, r.peak_apparent_mass);
+    line
 }

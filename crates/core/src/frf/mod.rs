@@ -8,7 +8,9 @@
 //! acceleration (kg), impedance is force / input velocity (N·s/m). Phases are
 //! in degrees in (−180, 180]; a lagging response has a negative phase.
 
+pub mod batch;
 mod grid;
+mod lanes;
 pub(crate) mod plan;
 
 pub use grid::{DEFAULT_FROM_HZ, DEFAULT_POINTS, DEFAULT_TO_HZ, Spacing, check_list, grid};

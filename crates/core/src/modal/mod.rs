@@ -8,4 +8,4 @@ mod undamped;
 pub use damped::{DampedMode, DampedModes, damped_modes};
 pub use state::{StateEigen, state_eigen, state_matrix};
 pub use undamped::{Mode, ModeKind, Modes, undamped_modes};
-pub(crate) use undamped::{frobenius, mass_factor};
+pub(crate) use undamped::{classify, frobenius, mass_factor};

@@ -114,13 +114,7 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
         if denom > 0.0 {
             residual = residual.max(res / denom);
         }
-        let kind = if lambda.abs() <= 1e-10 * scale || scale == 0.0 {
-            ModeKind::RigidBody
-        } else if lambda < 0.0 {
-            ModeKind::Unstable
-        } else {
-            ModeKind::Elastic
-        };
+        let kind = classify(lambda, scale);
         let omega = if kind == ModeKind::RigidBody {
             0.0
         } else {
@@ -155,6 +149,18 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
         static_mass,
         residual,
     })
+}
+
+/// The kind of a mode with eigenvalue `lambda` (rad²/s²) among eigenvalues
+/// whose largest magnitude is `scale`.
+pub(crate) fn classify(lambda: f64, scale: f64) -> ModeKind {
+    if lambda.abs() <= 1e-10 * scale || scale == 0.0 {
+        ModeKind::RigidBody
+    } else if lambda < 0.0 {
+        ModeKind::Unstable
+    } else {
+        ModeKind::Elastic
+    }
 }
 
 /// Γ = φᵀ(M r + Mqu) with the quasi-static influence r = −K⁻¹ Kqu, written in

@@ -5,9 +5,16 @@
 //! Variant `i` draws its factors from its own stream (SplitMix64 seeded by
 //! the seed and `i`), so a sweep gives the same rows whatever the number of
 //! threads or the order they run in.
+//!
+//! [`Sweep`] prepares a sweep once and takes the fast path of [`affine`]
+//! when the model allows it; [`variant`] is the general path, which
+//! evaluates every expression and runs the full analyses.
+
+mod affine;
+mod fast;
 
 use crate::error::AnalysisError;
-use crate::frf::{Excitation, frequency_response};
+use crate::frf::{Excitation, check_list, excitation_vector, frequency_response};
 use crate::modal::{ModeKind, undamped_modes};
 use crate::model::{Model, ModelError};
 
@@ -39,7 +46,7 @@ pub struct Variant {
     pub peak_apparent_mass: f64,
 }
 
-/// Why a variant failed.
+/// Why a sweep or one of its variants failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SweepError {
@@ -51,6 +58,12 @@ pub enum SweepError {
         /// The model error.
         source: Box<ModelError>,
     },
+    /// The sweep cannot be set up (a bad grid, a model without inputs).
+    #[error("sweep: {source}")]
+    Setup {
+        /// The analysis error.
+        source: Box<AnalysisError>,
+    },
     /// An analysis failed.
     #[error("variant {index}: {source}")]
     Analysis {
@@ -59,6 +72,97 @@ pub enum SweepError {
         /// The analysis error.
         source: Box<AnalysisError>,
     },
+}
+
+/// A prepared sweep: the model, what varies, the seed and the grid.
+#[derive(Debug, Clone)]
+pub struct Sweep<'a> {
+    model: &'a Model,
+    vary: Vec<Vary>,
+    seed: u64,
+    grid_hz: Vec<f64>,
+    omega_rad_s: Vec<f64>,
+    /// Amplitudes of the inputs: the one input, or all together.
+    excitation: Vec<f64>,
+    fast: Option<affine::Affine>,
+}
+
+/// Variants whose factors check the affine prediction.
+const CHECKS: usize = 3;
+
+impl<'a> Sweep<'a> {
+    /// Prepares the sweep of `model` with the apparent mass on `grid_hz`
+    /// (each > 0, ascending). Measures the affine parts when the matrices
+    /// are affine in the varied factors (checked at the first variants).
+    pub fn new(
+        model: &'a Model,
+        vary: &[Vary],
+        seed: u64,
+        grid_hz: &[f64],
+    ) -> Result<Sweep<'a>, SweepError> {
+        let setup = |source| SweepError::Setup {
+            source: Box::new(source),
+        };
+        check_list(grid_hz).map_err(setup)?;
+        let base = model.assemble().map_err(|source| SweepError::Model {
+            index: 0,
+            source: Box::new(source),
+        })?;
+        let (excitation, _) =
+            excitation_vector(&base, &single_or_all(&base.inputs)).map_err(setup)?;
+        let checks: Vec<Vec<f64>> = (0..CHECKS).map(|i| factors(vary, seed, i)).collect();
+        Ok(Sweep {
+            model,
+            vary: vary.to_vec(),
+            seed,
+            grid_hz: grid_hz.to_vec(),
+            omega_rad_s: grid_hz
+                .iter()
+                .map(|f| 2.0 * std::f64::consts::PI * f)
+                .collect(),
+            excitation,
+            fast: affine::Affine::new(model, vary, &checks),
+        })
+    }
+
+    /// Whether variants are assembled from affine parts (else in full).
+    pub fn is_affine(&self) -> bool {
+        self.fast.is_some()
+    }
+
+    /// Evaluates variant `index`: the same rows as [`variant`], to rounding.
+    pub fn variant(&self, index: usize) -> Result<Variant, SweepError> {
+        let general = || variant(self.model, &self.vary, self.seed, index, &self.grid_hz);
+        let Some(fast) = &self.fast else {
+            return general();
+        };
+        let f = factors(&self.vary, self.seed, index);
+        let mut x = Vec::new();
+        fast.at(&f, &mut x);
+        match fast::evaluate(fast, &x, &self.excitation, &self.omega_rad_s) {
+            None => general(),
+            Some(Err(source)) => Err(SweepError::Analysis {
+                index,
+                source: Box::new(source),
+            }),
+            Some(Ok(o)) => Ok(Variant {
+                index,
+                values: fast.values(&f),
+                factors: f,
+                frequencies_hz: o.frequencies_hz,
+                peak_hz: self.grid_hz.get(o.peak_at).copied().unwrap_or(f64::NAN),
+                peak_apparent_mass: o.peak,
+            }),
+        }
+    }
+}
+
+/// The one input, or all inputs together.
+fn single_or_all(inputs: &[crate::model::Input]) -> Excitation {
+    match inputs {
+        [one] => Excitation::Input(one.name.clone()),
+        _ => Excitation::All,
+    }
 }
 
 /// SplitMix64: a small, well-tested generator, one stream per variant.
@@ -112,11 +216,7 @@ pub fn variant(
     let values = model.parameter_values_scaled(&scale).map_err(m_err)?;
     let sys = model.assemble_with(&values).map_err(m_err)?;
     let modes = undamped_modes(&sys).map_err(a_err)?;
-    let excitation = if sys.m() == 1 {
-        Excitation::Input(sys.inputs[0].name.clone())
-    } else {
-        Excitation::All
-    };
+    let excitation = single_or_all(&sys.inputs);
     let r = frequency_response(&sys, &excitation, grid_hz).map_err(a_err)?;
     let am = r.apparent_mass();
     let (peak_at, peak) = am.iter().enumerate().map(|(i, z)| (i, z.norm())).fold(

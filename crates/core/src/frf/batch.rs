@@ -1,0 +1,468 @@
+//! The force on the body at many frequencies by direct solves, eight
+//! frequencies at a time.
+//!
+//! At s = jω the coordinates solve D(s) W = −g(s) with D = K + sC + s²M
+//! (complex symmetric) and the force is F = S(s) + g(s)ᵀ W (the split of
+//! [`super::plan`]). D is factorised as L Δ Lᵀ without pivoting, which keeps
+//! the symmetry and halves the work of a pivoted LU. Eight frequencies
+//! share every instruction: each matrix entry is held as eight real and
+//! eight imaginary parts ([`super::lanes`]), so the elimination is the
+//! same straight-line arithmetic in every lane and vectorises whole.
+//!
+//! Without pivoting a small pivot can grow the factors. Every lane whose
+//! multipliers exceed [`GROWTH`] in magnitude, or whose force is not finite,
+//! is solved again with a partially pivoted LU.
+
+#![allow(clippy::needless_range_loop)] // the factorisation reads best by index
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, c64};
+
+use super::lanes::{Lanes, Plain};
+use crate::error::AnalysisError;
+
+/// Largest model solved in groups; larger ones are solved point by point
+/// with the pivoted LU.
+const MAX_N: usize = 32;
+
+/// Largest multiplier |l| accepted from the unpivoted factorisation (a
+/// pivoted LU has |l| ≤ 1; the error grows at most with the multipliers).
+const GROWTH: f64 = 1e3;
+
+/// A linear system reduced for its force response, all matrices n×n row-major
+/// and symmetric, SI.
+#[derive(Debug, Clone, Copy)]
+pub struct ForceSystem<'a> {
+    /// Number of coordinates.
+    pub n: usize,
+    /// Stiffness K (N/m…).
+    pub k: &'a [f64],
+    /// Damping C (N·s/m…).
+    pub c: &'a [f64],
+    /// Mass M (kg…).
+    pub m: &'a [f64],
+    /// g(s) = g₀ + s g₁ + s² g₂ (length n each).
+    pub g: [&'a [f64]; 3],
+    /// S(s) = S₀ + s S₁ + s² S₂.
+    pub s: [f64; 3],
+}
+
+/// F(jω) for each ω in `omega_rad_s` (each > 0), written to `out`.
+pub fn forces(
+    sys: &ForceSystem,
+    omega_rad_s: &[f64],
+    out: &mut [c64],
+) -> Result<(), AnalysisError> {
+    let n = sys.n;
+    let sized = sys.k.len() == n * n
+        && sys.c.len() == n * n
+        && sys.m.len() == n * n
+        && sys.g.iter().all(|g| g.len() == n)
+        && out.len() == omega_rad_s.len();
+    if !sized {
+        return Err(AnalysisError::NoConvergence(
+            "the force solve (inconsistent sizes)",
+        ));
+    }
+    let mut bad = vec![true; omega_rad_s.len()];
+    if n <= MAX_N {
+        dispatch(sys, omega_rad_s, out, &mut bad);
+    }
+    for ((o, &w), _) in out
+        .iter_mut()
+        .zip(omega_rad_s)
+        .zip(&bad)
+        .filter(|(_, b)| **b)
+    {
+        *o = pivoted(sys, w)?;
+    }
+    Ok(())
+}
+
+/// [`groups`] for `sys.n`: a kernel of its own up to 12 coordinates (loops
+/// of known length), then kernels with room for 16 and for [`MAX_N`].
+#[inline(always)]
+fn sized<L: Lanes>(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
+    macro_rules! by_size {
+        ($($n:literal)*) => {
+            match sys.n {
+                $($n => groups::<L, $n>(sys, $n, w, f, bad),)*
+                n if n <= 16 => groups::<L, 16>(sys, n, w, f, bad),
+                n => groups::<L, MAX_N>(sys, n, w, f, bad),
+            }
+        };
+    }
+    by_size!(1 2 3 4 5 6 7 8 9 10 11 12)
+}
+
+/// Runs [`groups`] with the widest vectors the processor has.
+fn dispatch(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use super::lanes::{Avx2, Avx512};
+        #[target_feature(enable = "avx512f,fma")]
+        fn avx512(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
+            sized::<Avx512>(sys, w, f, bad)
+        }
+        #[target_feature(enable = "avx2,fma")]
+        fn avx2(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
+            sized::<Avx2>(sys, w, f, bad)
+        }
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the processor has AVX-512F and FMA, checked just above.
+            unsafe { avx512(sys, w, f, bad) };
+            return;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the processor has AVX2 and FMA, checked just above.
+            unsafe { avx2(sys, w, f, bad) };
+            return;
+        }
+    }
+    sized::<Plain>(sys, w, f, bad)
+}
+
+/// Lanes of complex numbers: (real parts, imaginary parts).
+#[derive(Clone, Copy)]
+struct Z<L>(L, L);
+
+impl<L: Lanes> Z<L> {
+    #[inline(always)]
+    fn zero() -> Self {
+        Z(L::splat(0.0), L::splat(0.0))
+    }
+
+    /// self − x·y. The products are formed apart from the accumulator so
+    /// that its chain is one subtraction a term.
+    #[inline(always)]
+    fn sub_mul(self, x: Self, y: Self) -> Self {
+        let re = x.0.mul_add(y.0, x.1.mul(y.1).neg());
+        let im = x.0.mul_add(y.1, x.1.mul(y.0));
+        Z(self.0.sub(re), self.1.sub(im))
+    }
+
+    #[inline(always)]
+    fn mul(self, y: Self) -> Self {
+        Z::zero().sub_mul(self, y).neg()
+    }
+
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Z(self.0.neg(), self.1.neg())
+    }
+
+    /// |self|².
+    #[inline(always)]
+    fn norm2(self) -> L {
+        self.0.mul_add(self.0, self.1.mul(self.1))
+    }
+
+    /// (a₀ − ω²a₂) + jω a₁: a quadratic in s = jω, with w2 = −ω².
+    #[inline(always)]
+    fn quad(w: L, w2: L, a0: f64, a1: f64, a2: f64) -> Self {
+        Z(w2.mul_add(L::splat(a2), L::splat(a0)), w.mul(L::splat(a1)))
+    }
+}
+
+/// Every group of frequencies (one per lane): factorise, solve, form the force. The
+/// scratch lives in arrays of `N` (≥ n) of its own, so the compiler knows
+/// they overlap nothing else; with N = n every loop has a known length. A
+/// lane whose solve is not to be trusted is marked in `bad` (which comes in
+/// all true).
+///
+/// The factorisation is the left-looking (Crout) form with the unscaled
+/// columns U = L Δ kept, each entry of D made from K, C and M where it is
+/// needed and finished in one dot product held in registers:
+/// U_ij = D_ij − Σ_{k<j} U_ik (U_jk / Δ_k), Δ_j = U_jj. No entry waits for
+/// the division by its own pivot.
+#[inline(always)]
+fn groups<L: Lanes, const N: usize>(
+    sys: &ForceSystem,
+    n: usize,
+    omega: &[f64],
+    out: &mut [c64],
+    bad: &mut [bool],
+) {
+    let n = n.min(N);
+    // U (strictly lower part; on the heap, up to 128 KiB), 1/Δ, U_jk/Δ_k of
+    // the current row, y then x, g.
+    let mut u = vec![[Z::<L>::zero(); N]; N];
+    let mut p = [Z::<L>::zero(); N];
+    let mut row = [Z::<L>::zero(); N];
+    let mut x = [Z::<L>::zero(); N];
+    let mut g = [Z::<L>::zero(); N];
+    let d = |i: usize, j: usize, w: L, w2: L| {
+        let at = i * sys.n + j;
+        Z::quad(w, w2, sys.k[at], sys.c[at], sys.m[at])
+    };
+    let width = L::WIDTH;
+    let mut lanes = vec![0.0; 3 * width];
+    for ((omega, out), bad) in omega
+        .chunks(width)
+        .zip(out.chunks_mut(width))
+        .zip(bad.chunks_mut(width))
+    {
+        lanes[..width].fill(omega[omega.len() - 1]);
+        lanes[..omega.len()].copy_from_slice(omega);
+        let w = L::load(&lanes);
+        let w2 = w.mul(w).neg();
+        let mut growth = L::splat(0.0);
+        for j in 0..n {
+            for k in 0..j {
+                row[k] = u[j][k].mul(p[k]);
+            }
+            let mut pivot = d(j, j, w, w2);
+            for k in 0..j {
+                pivot = pivot.sub_mul(u[j][k], row[k]);
+            }
+            let inv2 = pivot.norm2().recip();
+            p[j] = Z(pivot.0.mul(inv2), pivot.1.neg().mul(inv2));
+            let mut column = L::splat(0.0);
+            for i in j + 1..n {
+                let mut e = d(i, j, w, w2);
+                for k in 0..j {
+                    e = e.sub_mul(u[i][k], row[k]);
+                }
+                column = column.max(e.norm2());
+                u[i][j] = e;
+            }
+            // |L_ij|² = |U_ij|² / |Δ_j|².
+            growth = growth.max(column.mul(inv2));
+        }
+        // g(jω) = (g₀ − ω²g₂) + jωg₁; forward: y_i = −g_i − Σ_{k<i} U_ik (y_k/Δ_k),
+        // with y_k/Δ_k kept in `row`.
+        for i in 0..n {
+            g[i] = Z::quad(w, w2, sys.g[0][i], sys.g[1][i], sys.g[2][i]);
+            let mut y = g[i].neg();
+            for k in 0..i {
+                y = y.sub_mul(u[i][k], row[k]);
+            }
+            x[i] = y;
+            row[i] = y.mul(p[i]);
+        }
+        // Back: x_k = (y_k − Σ_{i>k} U_ik x_i)/Δ_k.
+        for k in (0..n).rev() {
+            let mut y = x[k];
+            for i in k + 1..n {
+                y = y.sub_mul(u[i][k], x[i]);
+            }
+            x[k] = y.mul(p[k]);
+        }
+        // F = S(jω) + gᵀx.
+        let [s0, s1, s2] = sys.s;
+        let mut force = Z::quad(w, w2, s0, s1, s2);
+        for i in 0..n {
+            force = force.sub_mul(g[i].neg(), x[i]);
+        }
+        let (fr, rest) = lanes.split_at_mut(width);
+        let (fi, gr) = rest.split_at_mut(width);
+        force.0.store(fr);
+        force.1.store(fi);
+        growth.store(gr);
+        for l in 0..omega.len() {
+            out[l] = c64::new(fr[l], fi[l]);
+            bad[l] = !(gr[l] <= GROWTH * GROWTH && fr[l].is_finite() && fi[l].is_finite());
+        }
+    }
+}
+
+/// One frequency by a partially pivoted LU (the fallback).
+fn pivoted(sys: &ForceSystem, w: f64) -> Result<c64, AnalysisError> {
+    let n = sys.n;
+    let s = c64::new(0.0, w);
+    let d = Mat::from_fn(n, n, |i, j| {
+        let x = i * n + j;
+        c64::from(sys.k[x]) + s * (c64::from(sys.c[x]) + s * sys.m[x])
+    });
+    let g: Vec<c64> = (0..n)
+        .map(|i| c64::from(sys.g[0][i]) + s * (c64::from(sys.g[1][i]) + s * sys.g[2][i]))
+        .collect();
+    let x = d.partial_piv_lu().solve(Mat::from_fn(n, 1, |i, _| -g[i]));
+    let [s0, s1, s2] = sys.s;
+    let f = c64::from(s0)
+        + s * (c64::from(s1) + s * s2)
+        + (0..n).map(|i| g[i] * x[(i, 0)]).sum::<c64>();
+    if f.re.is_finite() && f.im.is_finite() {
+        Ok(f)
+    } else {
+        Err(AnalysisError::Singular(w / (2.0 * std::f64::consts::PI)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain of n masses on springs and dampers from a moving base, with
+    /// g and S of every kind (g₀ ≠ 0 too).
+    struct Chain {
+        n: usize,
+        k: Vec<f64>,
+        c: Vec<f64>,
+        m: Vec<f64>,
+        g: [Vec<f64>; 3],
+    }
+
+    impl Chain {
+        fn new(n: usize) -> Chain {
+            let (mut k, mut c, mut m) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+            for i in 0..n {
+                let (ki, ci) = (1e4 * (1.0 + i as f64), 50.0 + 30.0 * i as f64);
+                m[i * n + i] = 2.0 + i as f64;
+                k[i * n + i] += ki;
+                c[i * n + i] += ci;
+                if i + 1 < n {
+                    k[i * n + i] += ki;
+                    k[i * n + i + 1] -= ki;
+                    k[(i + 1) * n + i] -= ki;
+                    c[i * n + i] += ci;
+                    c[i * n + i + 1] -= ci;
+                    c[(i + 1) * n + i] -= ci;
+                }
+                if i + 2 < n {
+                    // A mass coupling two apart, as a posture gives.
+                    m[i * n + i + 2] = 0.3;
+                    m[(i + 2) * n + i] = 0.3;
+                }
+            }
+            let g = [
+                vec![0.5; n],
+                (0..n).map(|i| 0.3 * i as f64 - 1.0).collect(),
+                (0..n).map(|i| (i as f64).sin()).collect(),
+            ];
+            Chain { n, k, c, m, g }
+        }
+
+        fn system(&self) -> ForceSystem<'_> {
+            ForceSystem {
+                n: self.n,
+                k: &self.k,
+                c: &self.c,
+                m: &self.m,
+                g: [&self.g[0], &self.g[1], &self.g[2]],
+                s: [1.0, 2.0, 3.0],
+            }
+        }
+    }
+
+    /// Frequencies across several groups and a partial last group.
+    fn omegas() -> Vec<f64> {
+        (1..=37).map(|i| 3.0 * i as f64).collect()
+    }
+
+    fn check<L: Lanes>(sys: &ForceSystem, run: impl Fn(&[f64], &mut [c64], &mut [bool])) {
+        let w = omegas();
+        let mut out = vec![c64::new(0.0, 0.0); w.len()];
+        let mut bad = vec![true; w.len()];
+        run(&w, &mut out, &mut bad);
+        for ((wi, f), b) in w.iter().zip(&out).zip(&bad) {
+            assert!(!b, "n = {}: lane at {wi} flagged", sys.n);
+            let p = pivoted(sys, *wi).unwrap();
+            assert!(
+                (f - p).norm() <= 1e-10 * p.norm(),
+                "n = {}, {wi}: {f} vs {p}",
+                sys.n
+            );
+        }
+    }
+
+    /// Every kernel size (the sized ones, the one with room for 16 and the
+    /// one for MAX_N), on every kind of lanes this processor can run, against
+    /// the pivoted solve.
+    #[test]
+    fn every_kernel_agrees_with_pivoted_solves() {
+        for n in (1..=17).chain([23, 32]) {
+            let chain = Chain::new(n);
+            let sys = chain.system();
+            check::<Plain>(&sys, |w, f, b| sized::<Plain>(&sys, w, f, b));
+            #[cfg(target_arch = "x86_64")]
+            {
+                use super::super::lanes::{Avx2, Avx512};
+                if std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
+                    #[target_feature(enable = "avx2,fma")]
+                    fn run(sys: &ForceSystem, w: &[f64], f: &mut [c64], b: &mut [bool]) {
+                        sized::<Avx2>(sys, w, f, b)
+                    }
+                    // SAFETY: the processor has AVX2 and FMA, checked just above.
+                    check::<Avx2>(&sys, |w, f, b| unsafe { run(&sys, w, f, b) });
+                }
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
+                    #[target_feature(enable = "avx512f,fma")]
+                    fn run(sys: &ForceSystem, w: &[f64], f: &mut [c64], b: &mut [bool]) {
+                        sized::<Avx512>(sys, w, f, b)
+                    }
+                    // SAFETY: the processor has AVX-512F and FMA, checked just above.
+                    check::<Avx512>(&sys, |w, f, b| unsafe { run(&sys, w, f, b) });
+                }
+            }
+            // And through the public entry, larger than MAX_N included.
+            let w = omegas();
+            let mut out = vec![c64::new(0.0, 0.0); w.len()];
+            forces(&sys, &w, &mut out).unwrap();
+            for (wi, f) in w.iter().zip(&out) {
+                let p = pivoted(&sys, *wi).unwrap();
+                assert!((f - p).norm() <= 1e-10 * p.norm(), "{wi}: {f} vs {p}");
+            }
+        }
+        let big = Chain::new(MAX_N + 3);
+        let w = omegas();
+        let mut out = vec![c64::new(0.0, 0.0); w.len()];
+        forces(&big.system(), &w, &mut out).unwrap();
+        assert!((out[5] - pivoted(&big.system(), w[5]).unwrap()).norm() <= 1e-10 * out[5].norm());
+    }
+
+    /// An undamped mass on a spring driven at its resonance: the zero pivot
+    /// is caught, the pivoted solve finds the matrix singular, and the error
+    /// names the frequency.
+    #[test]
+    fn a_zero_pivot_falls_back_and_a_singular_point_is_an_error() {
+        let sys = ForceSystem {
+            n: 1,
+            k: &[100.0],
+            c: &[0.0],
+            m: &[1.0],
+            g: [&[0.0], &[0.0], &[1.0]],
+            s: [0.0; 3],
+        };
+        let mut out = [c64::new(0.0, 0.0); 2];
+        let err = forces(&sys, &[5.0, 10.0], &mut out).unwrap_err();
+        assert!(
+            matches!(err, AnalysisError::Singular(f) if (f - 10.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-12),
+            "{err:?}"
+        );
+        // Off resonance: F = g²·(−1/(k − ω²m)) ω⁴ … with g = s² = −ω²: F = −ω⁴/(k − ω²).
+        forces(&sys, &[5.0, 20.0], &mut out).unwrap();
+        for (w, f) in [5.0f64, 20.0].iter().zip(&out) {
+            let exact = -w.powi(4) / (100.0 - w * w);
+            assert!(
+                (f.re - exact).abs() <= 1e-12 * exact.abs() && f.im == 0.0,
+                "{w}: {f}"
+            );
+        }
+    }
+
+    #[test]
+    fn sizes_are_checked() {
+        let sys = ForceSystem {
+            n: 2,
+            k: &[1.0],
+            c: &[0.0; 4],
+            m: &[1.0, 0.0, 0.0, 1.0],
+            g: [&[0.0; 2], &[0.0; 2], &[0.0; 2]],
+            s: [0.0; 3],
+        };
+        let mut out = [c64::new(0.0, 0.0)];
+        let err = forces(&sys, &[1.0], &mut out).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            AnalysisError::NoConvergence("the force solve (inconsistent sizes)").to_string()
+        );
+    }
+}

@@ -1,0 +1,257 @@
+//! Eight doubles operated on together: one AVX-512 register, two AVX2
+//! registers, or a plain array. The batched solver of [`super::batch`] is
+//! written once against [`Lanes`]; written with plain arrays instead, the
+//! compiler vectorised some of its loops across the matrix index (with
+//! gathers and scatters) rather than across the frequencies. (Sixteen
+//! lanes, two AVX-512 registers, measured 2.5× slower: the compiler then
+//! keeps the pairs in memory.)
+
+/// f64 lanes.
+pub(crate) trait Lanes: Copy {
+    /// Number of lanes.
+    const WIDTH: usize;
+    fn splat(x: f64) -> Self;
+    /// From `a[..WIDTH]`.
+    fn load(a: &[f64]) -> Self;
+    /// Into `a[..WIDTH]`.
+    fn store(self, a: &mut [f64]);
+    fn add(self, b: Self) -> Self;
+    fn sub(self, b: Self) -> Self;
+    fn mul(self, b: Self) -> Self;
+    /// self·b + c, fused where the target has FMA.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// 1 / self.
+    fn recip(self) -> Self;
+    /// Lane-wise maximum (either operand when a lane holds a NaN: the
+    /// solver checks NaN apart).
+    fn max(self, b: Self) -> Self;
+    fn neg(self) -> Self {
+        Self::splat(0.0).sub(self)
+    }
+}
+
+/// The portable lanes.
+#[derive(Clone, Copy)]
+pub(crate) struct Plain([f64; 8]);
+
+/// Lane by lane, as a loop (no closure).
+macro_rules! each {
+    ($a:expr, $b:expr, |$x:ident, $y:ident| $e:expr) => {{
+        let mut out = $a.0;
+        for l in 0..8 {
+            let ($x, $y) = ($a.0[l], $b.0[l]);
+            out[l] = $e;
+        }
+        Plain(out)
+    }};
+}
+
+impl Lanes for Plain {
+    const WIDTH: usize = 8;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Plain([x; 8])
+    }
+    #[inline(always)]
+    fn load(a: &[f64]) -> Self {
+        let mut out = [0.0; 8];
+        out.copy_from_slice(&a[..8]);
+        Plain(out)
+    }
+    #[inline(always)]
+    fn store(self, a: &mut [f64]) {
+        a[..8].copy_from_slice(&self.0);
+    }
+    #[inline(always)]
+    fn add(self, b: Self) -> Self {
+        each!(self, b, |x, y| x + y)
+    }
+    #[inline(always)]
+    fn sub(self, b: Self) -> Self {
+        each!(self, b, |x, y| x - y)
+    }
+    #[inline(always)]
+    fn mul(self, b: Self) -> Self {
+        each!(self, b, |x, y| x * y)
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        // Unfused: without FMA in the target, mul_add is a library call.
+        self.mul(b).add(c)
+    }
+    #[inline(always)]
+    fn recip(self) -> Self {
+        each!(self, self, |x, _y| 1.0 / x)
+    }
+    #[inline(always)]
+    fn max(self, b: Self) -> Self {
+        each!(self, b, |x, y| if y > x { y } else { x })
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use x86::{Avx2, Avx512};
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use std::arch::x86_64::*;
+
+    use super::Lanes;
+
+    /// R registers of one width, with the intrinsics of that width.
+    /// Written out per register (no closures: a closure is compiled apart
+    /// from the function with the target features).
+    macro_rules! registers {
+        ($name:ident, $reg:ty, $r:literal, $per:literal, $set1:ident, $loadu:ident,
+         $storeu:ident, $add:ident, $sub:ident, $mul:ident, $fmadd:ident, $div:ident,
+         $max:ident) => {
+            #[derive(Clone, Copy)]
+            pub(crate) struct $name([$reg; $r]);
+
+            // SAFETY (every method): values of this type are made and used
+            // only in code that runs after the processor was found to have
+            // the features (the solver's dispatch checks); loads and stores
+            // stay within a[..WIDTH], which the asserts hold.
+            impl Lanes for $name {
+                const WIDTH: usize = $r * $per;
+                #[inline(always)]
+                fn splat(x: f64) -> Self {
+                    $name([unsafe { $set1(x) }; $r])
+                }
+                #[inline(always)]
+                fn load(a: &[f64]) -> Self {
+                    assert!(a.len() >= Self::WIDTH);
+                    let p = a.as_ptr();
+                    let mut out = [unsafe { $set1(0.0) }; $r];
+                    for q in 0..$r {
+                        out[q] = unsafe { $loadu(p.add(q * $per)) };
+                    }
+                    $name(out)
+                }
+                #[inline(always)]
+                fn store(self, a: &mut [f64]) {
+                    assert!(a.len() >= Self::WIDTH);
+                    let p = a.as_mut_ptr();
+                    for q in 0..$r {
+                        unsafe { $storeu(p.add(q * $per), self.0[q]) };
+                    }
+                }
+                #[inline(always)]
+                fn add(self, b: Self) -> Self {
+                    let mut out = self.0;
+                    for q in 0..$r {
+                        out[q] = unsafe { $add(self.0[q], b.0[q]) };
+                    }
+                    $name(out)
+                }
+                #[inline(always)]
+                fn sub(self, b: Self) -> Self {
+                    let mut out = self.0;
+                    for q in 0..$r {
+                        out[q] = unsafe { $sub(self.0[q], b.0[q]) };
+                    }
+                    $name(out)
+                }
+                #[inline(always)]
+                fn mul(self, b: Self) -> Self {
+                    let mut out = self.0;
+                    for q in 0..$r {
+                        out[q] = unsafe { $mul(self.0[q], b.0[q]) };
+                    }
+                    $name(out)
+                }
+                #[inline(always)]
+                fn mul_add(self, b: Self, c: Self) -> Self {
+                    let mut out = self.0;
+                    for q in 0..$r {
+                        out[q] = unsafe { $fmadd(self.0[q], b.0[q], c.0[q]) };
+                    }
+                    $name(out)
+                }
+                #[inline(always)]
+                fn recip(self) -> Self {
+                    let mut out = self.0;
+                    for q in 0..$r {
+                        out[q] = unsafe { $div($set1(1.0), self.0[q]) };
+                    }
+                    $name(out)
+                }
+                #[inline(always)]
+                fn max(self, b: Self) -> Self {
+                    let mut out = self.0;
+                    for q in 0..$r {
+                        out[q] = unsafe { $max(self.0[q], b.0[q]) };
+                    }
+                    $name(out)
+                }
+            }
+        };
+    }
+
+    /// One AVX-512 register (a struct of its own: as a one-element array the
+    /// compiler keeps it in memory more often, measured 40 % slower).
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx512(__m512d);
+
+    // SAFETY (every method): values of this type are made and used only in
+    // code that runs after the processor was found to have AVX-512F and FMA
+    // (the solver's dispatch checks); loads and stores stay within
+    // a[..WIDTH], which the asserts hold.
+    impl Lanes for Avx512 {
+        const WIDTH: usize = 8;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            Avx512(unsafe { _mm512_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn load(a: &[f64]) -> Self {
+            assert!(a.len() >= 8);
+            Avx512(unsafe { _mm512_loadu_pd(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn store(self, a: &mut [f64]) {
+            assert!(a.len() >= 8);
+            unsafe { _mm512_storeu_pd(a.as_mut_ptr(), self.0) }
+        }
+        #[inline(always)]
+        fn add(self, b: Self) -> Self {
+            Avx512(unsafe { _mm512_add_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn sub(self, b: Self) -> Self {
+            Avx512(unsafe { _mm512_sub_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn mul(self, b: Self) -> Self {
+            Avx512(unsafe { _mm512_mul_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            Avx512(unsafe { _mm512_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn recip(self) -> Self {
+            Avx512(unsafe { _mm512_div_pd(_mm512_set1_pd(1.0), self.0) })
+        }
+        #[inline(always)]
+        fn max(self, b: Self) -> Self {
+            Avx512(unsafe { _mm512_max_pd(self.0, b.0) })
+        }
+    }
+
+    registers!(
+        Avx2,
+        __m256d,
+        2,
+        4,
+        _mm256_set1_pd,
+        _mm256_loadu_pd,
+        _mm256_storeu_pd,
+        _mm256_add_pd,
+        _mm256_sub_pd,
+        _mm256_mul_pd,
+        _mm256_fmadd_pd,
+        _mm256_div_pd,
+        _mm256_max_pd
+    );
+}

@@ -1,0 +1,234 @@
+//! The fast path of a sweep: when the matrices are affine in the varied
+//! factors, X(f) = X₀ + Σᵢ (fᵢ − 1) ΔXᵢ, a variant is assembled from parts
+//! in a few hundred operations instead of evaluating every expression of the
+//! model again. Stiffness and damping parameters enter Lagrange's equations
+//! linearly, so this is the usual case; a parameter that enters otherwise
+//! (a damping written as 2ζ√(km) with k varied) is caught by the check in
+//! [`Affine::new`], and the sweep then assembles every variant in full.
+
+use crate::model::{Model, ParameterValues};
+use crate::system::System;
+
+use super::Vary;
+
+/// Relative agreement asked of the affine prediction, block by block.
+const TOLERANCE: f64 = 1e-11;
+
+/// The system blocks as affine functions of the factors.
+#[derive(Debug, Clone)]
+pub(crate) struct Affine {
+    /// Coordinates.
+    pub n: usize,
+    /// Inputs.
+    pub m: usize,
+    /// X₀, laid out by [`flatten`].
+    pub base: Vec<f64>,
+    /// Per varied parameter, the nonzero entries of ΔXᵢ: (index, value).
+    pub parts: Vec<Vec<(usize, f64)>>,
+    /// Per varied parameter, its value at factor 1 (SI).
+    pub values: Vec<f64>,
+    /// The coordinates in groups that no entry of K, C or M couples, for
+    /// any factors: D(s) is block diagonal in them.
+    pub groups: Vec<Vec<usize>>,
+}
+
+/// The nine blocks in one vector: K, C, M (n×n each, row-major), then Kqu,
+/// Cqu, Mqu (n×m), then Kuu, Cuu, Muu (m×m).
+pub(crate) fn flatten(sys: &System) -> Vec<f64> {
+    let (n, m) = (sys.n(), sys.m());
+    let mut x = Vec::with_capacity(3 * (n * n + n * m + m * m));
+    let blocks = [&sys.stiffness, &sys.damping, &sys.mass];
+    let push = |x: &mut Vec<f64>, b: &faer::Mat<f64>| {
+        for i in 0..b.nrows() {
+            for j in 0..b.ncols() {
+                x.push(b[(i, j)]);
+            }
+        }
+    };
+    for b in blocks {
+        push(&mut x, &b.qq);
+    }
+    for b in blocks {
+        push(&mut x, &b.qu);
+    }
+    for b in blocks {
+        push(&mut x, &b.uu);
+    }
+    x
+}
+
+/// Where each of the nine blocks starts in [`flatten`]'s layout, and its length.
+fn block_ranges(n: usize, m: usize) -> [(usize, usize); 9] {
+    let mut out = [(0, 0); 9];
+    let mut at = 0;
+    for (b, r) in out.iter_mut().enumerate() {
+        let len = match b / 3 {
+            0 => n * n,
+            1 => n * m,
+            _ => m * m,
+        };
+        *r = (at, len);
+        at += len;
+    }
+    out
+}
+
+impl Affine {
+    /// Measures each part from the model and checks the prediction at the
+    /// factors of `checks` (the sweep's first variants); `None` when the
+    /// model is not affine in them or does not assemble.
+    pub fn new(model: &Model, vary: &[Vary], checks: &[Vec<f64>]) -> Option<Affine> {
+        let np = model.parameters.len();
+        let assemble = |factors: &[(usize, f64)]| -> Option<(System, ParameterValues)> {
+            let mut scale = vec![1.0; np];
+            for &(p, f) in factors {
+                *scale.get_mut(p)? *= f;
+            }
+            let values = model.parameter_values_scaled(&scale).ok()?;
+            let sys = model.assemble_with(&values).ok()?;
+            Some((sys, values))
+        };
+        let (sys0, values0) = assemble(&[])?;
+        let base = flatten(&sys0);
+        let (n, m) = (sys0.n(), sys0.m());
+        let mut parts = Vec::with_capacity(vary.len());
+        for v in vary {
+            let probe = if v.hi != 1.0 { v.hi } else { v.lo };
+            if probe == 1.0 {
+                parts.push(Vec::new());
+                continue;
+            }
+            let (sys, _) = assemble(&[(v.parameter, probe)])?;
+            let x = flatten(&sys);
+            parts.push(
+                x.iter()
+                    .zip(&base)
+                    .enumerate()
+                    .filter(|(_, (a, b))| a != b)
+                    .map(|(i, (a, b))| (i, (a - b) / (probe - 1.0)))
+                    .collect(),
+            );
+        }
+        let coupled = |i: usize, j: usize| {
+            (0..3).any(|kind| {
+                let at = kind * n * n + i * n + j;
+                base[at] != 0.0 || parts.iter().any(|p| p.iter().any(|&(x, _)| x == at))
+            })
+        };
+        let groups = components(n, coupled);
+        let affine = Affine {
+            n,
+            m,
+            base,
+            parts,
+            values: vary.iter().map(|v| values0.values()[v.parameter]).collect(),
+            groups,
+        };
+        for factors in checks {
+            let pairs: Vec<(usize, f64)> = vary
+                .iter()
+                .zip(factors)
+                .map(|(v, &f)| (v.parameter, f))
+                .collect();
+            let (sys, values) = assemble(&pairs)?;
+            if !affine.agrees(&flatten(&sys), factors) {
+                return None;
+            }
+            // The values column is value × factor: no varied parameter may
+            // be defined from another.
+            let same = vary
+                .iter()
+                .zip(affine.values(factors))
+                .all(|(v, x)| (values.values()[v.parameter] - x).abs() <= TOLERANCE * x.abs());
+            if !same {
+                return None;
+            }
+        }
+        Some(affine)
+    }
+
+    /// X at `factors`, into `out` (resized).
+    pub fn at(&self, factors: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend_from_slice(&self.base);
+        for (part, &f) in self.parts.iter().zip(factors) {
+            let d = f - 1.0;
+            for &(i, v) in part {
+                out[i] += d * v;
+            }
+        }
+    }
+
+    /// The varied parameters' values at `factors` (SI).
+    pub fn values(&self, factors: &[f64]) -> Vec<f64> {
+        self.values
+            .iter()
+            .zip(factors)
+            .map(|(v, f)| v * f)
+            .collect()
+    }
+
+    /// Whether the prediction at `factors` matches `full`, block by block.
+    fn agrees(&self, full: &[f64], factors: &[f64]) -> bool {
+        let mut x = Vec::new();
+        self.at(factors, &mut x);
+        full.len() == x.len()
+            && block_ranges(self.n, self.m).iter().all(|&(at, len)| {
+                let (a, b) = (&x[at..at + len], &full[at..at + len]);
+                let scale = a.iter().chain(b).fold(0.0f64, |s, v| s.max(v.abs()));
+                a.iter()
+                    .zip(b)
+                    .all(|(p, q)| (p - q).abs() <= TOLERANCE * scale)
+            })
+    }
+
+    /// The K, C or M block (`kind` 0, 1, 2) of kind `group` (0 qq, 1 qu, 2 uu) of `x`.
+    pub fn block<'x>(&self, x: &'x [f64], group: usize, kind: usize) -> &'x [f64] {
+        let (at, len) = block_ranges(self.n, self.m)[3 * group + kind];
+        &x[at..at + len]
+    }
+}
+
+/// The connected components of the graph on 0..n with an edge where
+/// `coupled(i, j)`, each ascending, in order of their least member.
+fn components(n: usize, coupled: impl Fn(usize, usize) -> bool) -> Vec<Vec<usize>> {
+    let mut group = vec![usize::MAX; n];
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for start in 0..n {
+        if group[start] != usize::MAX {
+            continue;
+        }
+        let g = out.len();
+        group[start] = g;
+        let mut members = vec![start];
+        let mut next = 0;
+        while let Some(&i) = members.get(next) {
+            next += 1;
+            for (j, gj) in group.iter_mut().enumerate() {
+                if *gj == usize::MAX && (coupled(i, j) || coupled(j, i)) {
+                    *gj = g;
+                    members.push(j);
+                }
+            }
+        }
+        members.sort_unstable();
+        out.push(members);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::components;
+
+    #[test]
+    fn components_of_a_block_diagonal_pattern() {
+        // 0–3 and 1–2–4 coupled, 5 alone.
+        let edges = [(0, 3), (2, 1), (4, 2)];
+        let coupled = |i: usize, j: usize| i == j || edges.contains(&(i, j));
+        assert_eq!(
+            components(6, coupled),
+            vec![vec![0, 3], vec![1, 2, 4], vec![5]]
+        );
+    }
+}
