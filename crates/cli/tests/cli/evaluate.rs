@@ -741,8 +741,15 @@ fn unreadable_wav() {
     let bytes = std::fs::read(&full).unwrap();
     let cut = dir.path().join("cut.wav");
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
-    let m = evaluate(&[&s(&cut)]).error().to_string();
+    let m = evaluate(&[&s(&cut)])
+        .error_with(&["the file ends early", "of 1000 samples"])
+        .to_string();
     assert_starts(&m, &format!("{}: ", cut.display()));
+    // Cut off after the first sample, which is read with the header.
+    let cut = dir.path().join("one.wav");
+    let data = bytes.windows(4).position(|w| w == b"data").unwrap() + 8;
+    std::fs::write(&cut, &bytes[..data + 4 + 3]).unwrap();
+    evaluate(&[&s(&cut)]).error_with(&["the file ends early: 1 of 1000 samples"]);
 }
 
 #[test]
@@ -1207,12 +1214,14 @@ fn wav_gives_the_same_values_as_csv() {
     let csv = csv_one(&dir, "z.csv", "z", &x);
     let i16 = wav_int(&dir, "i16.wav", 16, &[&x], 2.0);
     let i24 = wav_int(&dir, "i24.wav", 24, &[&x], 2.0);
+    let i32 = wav_int(&dir, "i32.wav", 32, &[&x], 2.0);
     let f32 = wav_f32(&dir, "f32.wav", &[&x]);
     let reference = evaluate_json(&[&s(&csv), "--fs", "1000", "--no-spectrum"]);
     let r = &reference["axes"][0];
     for (path, extra) in [
         (&i16, &["--sensitivity", "2"][..]),
         (&i24, &["--sensitivity", "2"][..]),
+        (&i32, &["--sensitivity", "2"][..]),
         (&f32, &[][..]),
     ] {
         let mut args = vec![s(path), "--no-spectrum".to_string()];

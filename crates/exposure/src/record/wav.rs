@@ -2,17 +2,112 @@
 //! of channels. Integer samples are scaled to ±1 at full scale and then by
 //! the sensitivity (m/s² at full scale), which integer files must be given;
 //! float samples are taken as m/s² times the sensitivity (default 1).
+//!
+//! hound reads the header and the first sample; the data are then decoded
+//! here, a block at a time (hound's iterator costs about 7 ns a sample, a
+//! third of a whole ISO 2631-1 evaluation). The first sample tells how many
+//! bytes a sample takes in the file, which hound does not expose: it reads
+//! no more than it needs, so the bytes it took for that sample are counted.
 
 use std::fs::File;
-use std::io::BufReader;
+use std::io::{BufReader, Read};
 use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::{ReadOptions, Source, finite};
 use crate::error::ExposureError;
 
+/// A reader that counts the bytes taken from it (in a counter shared with
+/// whoever wraps it).
+struct Counting<R> {
+    inner: R,
+    taken: Arc<AtomicU64>,
+}
+
+impl<R: Read> Read for Counting<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.taken.fetch_add(n as u64, Ordering::Relaxed);
+        Ok(n)
+    }
+}
+
+impl<R> Counting<R> {
+    fn new(inner: R) -> Self {
+        Counting {
+            inner,
+            taken: Arc::new(AtomicU64::new(0)),
+        }
+    }
+}
+
+/// How samples are laid out in the file's data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Layout {
+    F32,
+    I16,
+    I24,
+    I32,
+}
+
+impl Layout {
+    fn bytes(self) -> usize {
+        match self {
+            Layout::I16 => 2,
+            Layout::I24 => 3,
+            Layout::F32 | Layout::I32 => 4,
+        }
+    }
+
+    /// The samples of `bytes` (a whole number of samples), as f64.
+    fn decode(self, bytes: &[u8], out: &mut Vec<f64>) {
+        out.clear();
+        match self {
+            Layout::F32 => out.extend(
+                bytes
+                    .chunks_exact(4)
+                    .map(|b| f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
+            ),
+            Layout::I16 => out.extend(
+                bytes
+                    .chunks_exact(2)
+                    .map(|b| f64::from(i16::from_le_bytes([b[0], b[1]]))),
+            ),
+            // Sign-extended from the top byte.
+            Layout::I24 => out.extend(
+                bytes
+                    .chunks_exact(3)
+                    .map(|b| f64::from(i32::from_le_bytes([0, b[0], b[1], b[2]]) >> 8)),
+            ),
+            Layout::I32 => out.extend(
+                bytes
+                    .chunks_exact(4)
+                    .map(|b| f64::from(i32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
+            ),
+        }
+    }
+}
+
+/// Where the samples come from.
+enum Data {
+    /// Decoded here, from the bytes after the first sample.
+    Raw {
+        reader: Counting<BufReader<File>>,
+        layout: Layout,
+        /// The first sample, read by hound, not yet handed out.
+        first: Option<f64>,
+        bytes: Vec<u8>,
+        values: Vec<f64>,
+    },
+    /// Through hound's iterator (a layout not decoded here, such as 24-bit
+    /// samples in 4-byte containers).
+    Hound(hound::WavReader<Counting<BufReader<File>>>),
+}
+
 /// A WAV record.
 pub struct WavSource {
-    reader: hound::WavReader<BufReader<File>>,
+    data: Data,
     channels: Vec<String>,
     fs: f64,
     scale: f64,
@@ -44,7 +139,10 @@ fn wav(e: hound::Error) -> ExposureError {
 impl WavSource {
     /// Opens `path`.
     pub fn open(path: &Path, options: &ReadOptions) -> Result<Self, ExposureError> {
-        let reader = hound::WavReader::open(path).map_err(wav)?;
+        let file = File::open(path).map_err(|e| ExposureError::Io(e.to_string()))?;
+        let counting = Counting::new(BufReader::with_capacity(1 << 16, file));
+        let taken = Arc::clone(&counting.taken);
+        let mut reader = hound::WavReader::new(counting).map_err(wav)?;
         let spec = reader.spec();
         let float = spec.sample_format == hound::SampleFormat::Float;
         match (float, spec.bits_per_sample) {
@@ -87,9 +185,46 @@ impl WavSource {
         if total == 0 {
             return Err(ExposureError::Empty);
         }
+        let channels: Vec<String> = (1..=spec.channels).map(|c| c.to_string()).collect();
+        // The first sample, and how many bytes hound took for it.
+        let before = taken.load(Ordering::Relaxed);
+        let first = if float {
+            reader.samples::<f32>().next().map(|s| s.map(f64::from))
+        } else {
+            reader.samples::<i32>().next().map(|s| s.map(f64::from))
+        };
+        let first = match first {
+            Some(s) => s.map_err(wav)?,
+            None => return Err(ExposureError::Empty),
+        };
+        let width = taken.load(Ordering::Relaxed) - before;
+        let layout = match (float, spec.bits_per_sample, width) {
+            (true, 32, 4) => Some(Layout::F32),
+            (false, 16, 2) => Some(Layout::I16),
+            (false, 24, 3) => Some(Layout::I24),
+            (false, 32, 4) => Some(Layout::I32),
+            _ => None,
+        };
+        let data = match layout {
+            Some(layout) => Data::Raw {
+                reader: reader.into_inner(),
+                layout,
+                first: Some(first),
+                bytes: Vec::new(),
+                values: Vec::new(),
+            },
+            None => {
+                // Start again at the first sample, for hound's iterator.
+                let again = hound::WavReader::new(Counting::new(BufReader::new(
+                    File::open(path).map_err(|e| ExposureError::Io(e.to_string()))?,
+                )))
+                .map_err(wav)?;
+                Data::Hound(again)
+            }
+        };
         Ok(WavSource {
-            channels: (1..=spec.channels).map(|c| c.to_string()).collect(),
-            reader,
+            channels,
+            data,
             fs,
             scale,
             float,
@@ -112,30 +247,62 @@ impl Source for WavSource {
         out.iter_mut().for_each(Vec::clear);
         let nch = self.channels.len();
         let want = max.min((self.total - self.samples) as usize) * nch;
-        let mut c = 0;
-        let mut push = |v: f64, samples: u64, channels: &[String]| -> Result<(), ExposureError> {
-            out[c].push(finite(v, &channels[c], samples + 1)?);
-            c = (c + 1) % nch;
+        let (scale, start) = (self.scale, self.samples);
+        let channels = &self.channels;
+        // Value `taken` of the block (interleaved), checked and scaled.
+        let mut push = |taken: usize, v: f64| -> Result<(), ExposureError> {
+            let c = taken % nch;
+            out[c].push(finite(
+                v * scale,
+                &channels[c],
+                start + (taken / nch) as u64 + 1,
+            )?);
             Ok(())
         };
         let mut taken = 0;
-        if self.float {
-            for s in self.reader.samples::<f32>().take(want) {
-                push(
-                    f64::from(s.map_err(wav)?) * self.scale,
-                    self.samples + (taken / nch) as u64,
-                    &self.channels,
-                )?;
-                taken += 1;
+        match &mut self.data {
+            Data::Raw {
+                reader,
+                layout,
+                first,
+                bytes,
+                values,
+            } => {
+                if want > 0
+                    && let Some(v) = first.take()
+                {
+                    push(0, v)?;
+                    taken = 1;
+                }
+                bytes.resize((want - taken) * layout.bytes(), 0);
+                let mut filled = 0;
+                while filled < bytes.len() {
+                    match reader.read(&mut bytes[filled..]) {
+                        Ok(0) => break,
+                        Ok(n) => filled += n,
+                        Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                        Err(e) => return Err(ExposureError::Io(e.to_string())),
+                    }
+                }
+                let whole = filled / layout.bytes() * layout.bytes();
+                layout.decode(&bytes[..whole], values);
+                for &v in values.iter() {
+                    push(taken, v)?;
+                    taken += 1;
+                }
             }
-        } else {
-            for s in self.reader.samples::<i32>().take(want) {
-                push(
-                    f64::from(s.map_err(wav)?) * self.scale,
-                    self.samples + (taken / nch) as u64,
-                    &self.channels,
-                )?;
-                taken += 1;
+            Data::Hound(reader) => {
+                if self.float {
+                    for s in reader.samples::<f32>().take(want) {
+                        push(taken, f64::from(s.map_err(wav)?))?;
+                        taken += 1;
+                    }
+                } else {
+                    for s in reader.samples::<i32>().take(want) {
+                        push(taken, f64::from(s.map_err(wav)?))?;
+                        taken += 1;
+                    }
+                }
             }
         }
         if taken < want {
