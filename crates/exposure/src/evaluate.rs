@@ -219,15 +219,25 @@ struct Plain {
 
 impl Plain {
     fn push(&mut self, x: &[f64]) {
-        // Per block in plain arithmetic, then added: blocks are ≤ 2^16 samples.
-        let (mut s, mut p) = (0.0f64, self.peak);
-        for &v in x {
-            s += v * v;
-            let a = v.abs();
-            p = if a > p { a } else { p };
+        // Per block in plain arithmetic, then added: blocks are ≤ 2^16
+        // samples. Eight independent lanes, so that the sum vectorises and
+        // is not one addition's latency a sample.
+        let (mut s, mut p) = ([0.0f64; 8], [self.peak; 8]);
+        let mut chunks = x.chunks_exact(8);
+        for c in &mut chunks {
+            for l in 0..8 {
+                s[l] += c[l] * c[l];
+                let a = c[l].abs();
+                p[l] = if a > p[l] { a } else { p[l] };
+            }
         }
-        self.sum2 += s;
-        self.peak = p;
+        for &v in chunks.remainder() {
+            s[0] += v * v;
+            let a = v.abs();
+            p[0] = if a > p[0] { a } else { p[0] };
+        }
+        self.sum2 += s.iter().sum::<f64>();
+        self.peak = p.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
         self.n += x.len() as u64;
     }
 }

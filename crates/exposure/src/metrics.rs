@@ -195,13 +195,41 @@ impl Metrics {
         // Runs that do not wrap around the ring, so no index checks inside.
         while !rest.is_empty() {
             let k = (len - pos).min(rest.len());
-            for (i, (slot, &a)) in ring[pos..pos + k].iter_mut().zip(&rest[..k]).enumerate() {
+            let (slots, new) = (&mut ring[pos..pos + k], &rest[..k]);
+            // Four samples a step: the changes' partial sums off the chain,
+            // one addition a step on it.
+            let mut i = 0;
+            while i + 4 <= k {
+                let d: [f64; 4] = std::array::from_fn(|l| {
+                    let a2 = new[i + l] * new[i + l];
+                    let d = a2 - slots[i + l];
+                    slots[i + l] = a2;
+                    d
+                });
+                let p1 = d[0] + d[1];
+                let w = [
+                    window + d[0],
+                    window + p1,
+                    window + (p1 + d[2]),
+                    window + (p1 + (d[2] + d[3])),
+                ];
+                window = w[3];
+                let top = larger(larger(w[0], w[1]), larger(w[2], w[3]));
+                if top > max_window {
+                    // The first of the four that reaches it.
+                    let l = w.iter().position(|&x| x == top).unwrap_or(0);
+                    max_window = top;
+                    max_at = self.n + done + (i + l) as u64;
+                }
+                i += 4;
+            }
+            for (j, (slot, &a)) in slots[i..].iter_mut().zip(&new[i..]).enumerate() {
                 let a2 = a * a;
                 window += a2 - *slot;
                 *slot = a2;
                 if window > max_window {
                     max_window = window;
-                    max_at = self.n + done + i as u64;
+                    max_at = self.n + done + (i + j) as u64;
                 }
             }
             pos += k;
@@ -215,20 +243,24 @@ impl Metrics {
         }
         (self.pos, self.window, self.max_window, self.max_window_at) =
             (pos, window, max_window, max_at);
-        // e_n = d e_{n−1} + g a_n², two samples per step so the chain is
-        // half as long: e_{n+1} = d² e_{n−1} + (d g a_n² + g a_{n+1}²).
+        // e_n = d e_{n−1} + g a_n², four samples a step so that the chain is
+        // one multiply–add in four: e_{n+l} = d^{l+1} e_{n−1} + Σ_{i≤l} d^{l−i} q_i.
         let (d, g) = (self.decay, self.gain);
-        let d2 = d * d;
+        let (d2, d3) = (d * d, d * d * d);
+        let d4 = d2 * d2;
         let (mut e, mut max_e) = (self.exp, self.max_exp);
-        let mut pairs = block.chunks_exact(2);
-        for p in &mut pairs {
-            let (q0, q1) = (g * p[0] * p[0], g * p[1] * p[1]);
-            let e0 = d * e + q0;
-            e = d2 * e + (d * q0 + q1);
-            let m = if e0 > e { e0 } else { e };
+        let mut quads = block.chunks_exact(4);
+        for p in &mut quads {
+            let q: [f64; 4] = std::array::from_fn(|l| g * p[l] * p[l]);
+            let r1 = d * q[0] + q[1];
+            let r2 = d * r1 + q[2];
+            let r3 = d * r2 + q[3];
+            let x = [d * e + q[0], d2 * e + r1, d3 * e + r2];
+            e = d4 * e + r3;
+            let m = larger(larger(x[0], x[1]), larger(x[2], e));
             max_e = if m > max_e { m } else { max_e };
         }
-        for &a in pairs.remainder() {
+        for &a in quads.remainder() {
             e = d * e + g * a * a;
             max_e = if e > max_e { e } else { max_e };
         }
@@ -277,6 +309,72 @@ impl Metrics {
 mod tests {
     use super::*;
 
+    /// The running windows (four samples a step) against a plain
+    /// sample-by-sample computation, in blocks of awkward sizes.
+    #[test]
+    fn running_windows_match_the_plain_recurrences() {
+        let (fs, tau) = (100.0, 0.37);
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let a: Vec<f64> = (0..5_003)
+            .map(|i| next() * (1.0 + (i as f64 / 700.0).sin()))
+            .collect();
+        let mut m = Metrics::new(fs, tau);
+        let mut at = 0;
+        for (k, len) in [1usize, 2, 3, 5, 7, 64, 1000, 4096]
+            .iter()
+            .cycle()
+            .enumerate()
+        {
+            if at >= a.len() {
+                break;
+            }
+            let end = (at + len + k % 3).min(a.len());
+            m.push(&a[at..end]);
+            at = end;
+        }
+        let len = (tau * fs).round() as usize;
+        let (mut best, mut best_at) = (0.0f64, 0usize);
+        let (d, g) = (
+            (-1.0 / (tau * fs)).exp(),
+            -tau * (-1.0 / (tau * fs)).exp_m1(),
+        );
+        let (mut e, mut best_e) = (0.0f64, 0.0f64);
+        for n in 0..a.len() {
+            let w: f64 = a[n.saturating_sub(len - 1)..=n].iter().map(|v| v * v).sum();
+            if w > best * (1.0 + 1e-12) {
+                (best, best_at) = (w, n);
+            }
+            e = d * e + g * a[n] * a[n];
+            best_e = best_e.max(e);
+        }
+        let s = m.summary();
+        assert!(
+            (s.mtvv - (best / len as f64).sqrt()).abs() <= 1e-12 * s.mtvv,
+            "{} vs {}",
+            s.mtvv,
+            (best / len as f64).sqrt()
+        );
+        // The time at the end of the window: after sample best_at.
+        let t = (best_at + 1) as f64 / fs;
+        assert!(
+            (s.mtvv_time_s - t).abs() < 0.5 / fs,
+            "{} vs {t}",
+            s.mtvv_time_s
+        );
+        let exp = (best_e / tau).sqrt();
+        assert!(
+            (s.mtvv_exponential - exp).abs() <= 1e-12 * exp,
+            "{} vs {exp}",
+            s.mtvv_exponential
+        );
+    }
+
     #[test]
     fn constant_signal_closed_forms() {
         let fs = 100.0;
@@ -316,4 +414,11 @@ mod tests {
         assert!((s.mtvv - 0.5f64.sqrt()).abs() < 1e-12);
         assert_eq!(Metrics::new(10.0, 1.0).summary().rms, 0.0);
     }
+}
+
+/// The larger of two finite values. Not f64::max, whose NaN rule costs
+/// three instructions where this is one (the samples are finite).
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a { b } else { a }
 }

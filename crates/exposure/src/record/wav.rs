@@ -286,10 +286,25 @@ impl Source for WavSource {
                 }
                 let whole = filled / layout.bytes() * layout.bytes();
                 layout.decode(&bytes[..whole], values);
-                for &v in values.iter() {
-                    push(taken, v)?;
-                    taken += 1;
+                // De-interleaved and scaled in plain loops (they vectorise);
+                // the samples are checked afterwards, and only a bad block is
+                // searched for its first bad sample.
+                let skip = taken;
+                if nch == 1 {
+                    out[0].extend(values.iter().map(|v| v * scale));
+                } else {
+                    for (c, out) in out.iter_mut().enumerate() {
+                        let first = (c + nch - skip % nch) % nch;
+                        out.extend(values.iter().skip(first).step_by(nch).map(|v| v * scale));
+                    }
                 }
+                if out.iter().any(|o| o.iter().any(|v| !v.is_finite())) {
+                    for (i, &v) in values.iter().enumerate() {
+                        let t = skip + i;
+                        finite(v * scale, &channels[t % nch], start + (t / nch) as u64 + 1)?;
+                    }
+                }
+                taken += values.len();
             }
             Data::Hound(reader) => {
                 if self.float {

@@ -86,6 +86,44 @@ impl Cascade {
     }
 }
 
+impl Cascade {
+    /// [`Cascade::step`] over a block, in place: `io` holds the inputs and
+    /// gets the outputs. The same arithmetic, with the state kept compact:
+    /// a section's past inputs are the section before's past outputs, so
+    /// ten values carry the cascade, not sixteen, and they stay in registers.
+    #[inline(always)]
+    pub fn run<const FMA: bool>(&self, state: &mut [[f64; 4]; MAX_SECTIONS], io: &mut [f64]) {
+        #[inline(always)]
+        fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+            if FMA { a.mul_add(b, c) } else { a * b + c }
+        }
+        let mut u = [state[0][0], state[0][1]];
+        let mut y = [[0.0; 2]; MAX_SECTIONS];
+        for (y, s) in y.iter_mut().zip(state.iter()) {
+            *y = [s[2], s[3]];
+        }
+        for io in io.iter_mut() {
+            let v = *io * self.gain;
+            let (mut input, [mut p1, mut p2]) = (v, u);
+            for (sec, ys) in self.sections.iter().zip(y.iter_mut()) {
+                let [y1, y2] = *ys;
+                let partial = madd::<FMA>(sec.b[2], p2, madd::<FMA>(-sec.a[1], y2, sec.b[1] * p1));
+                let out = madd::<FMA>(-sec.a[0], y1, madd::<FMA>(sec.b[0], input, partial));
+                (p1, p2) = (y1, y2);
+                *ys = [out, y1];
+                input = out;
+            }
+            u = [v, u[0]];
+            *io = input;
+        }
+        let mut before = u;
+        for (s, ys) in state.iter_mut().zip(&y) {
+            *s = [before[0], before[1], ys[0], ys[1]];
+            before = *ys;
+        }
+    }
+}
+
 /// e^w − 1 without cancellation for small w.
 pub(crate) fn exp_m1(w: Complex64) -> Complex64 {
     let (s, c) = w.im.sin_cos();

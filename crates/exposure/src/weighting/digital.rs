@@ -241,10 +241,39 @@ fn run_cascade(
         input: &[f64],
         out: &mut Vec<f64>,
     ) {
-        // A local copy of the state stays in registers.
+        // The equaliser as a pass of its own (it vectorises), then the
+        // cascade in place. Written out rather than through `equalise`: a
+        // closure or an iterator adaptor here may be compiled apart from
+        // this function's target features (its mul_add a library call).
+        let h = *hist;
+        let skip = (2u64.saturating_sub(*count) as usize).min(input.len());
+        *count += input.len() as u64;
+        let x = &input[skip..];
+        let start = out.len();
+        out.resize(start + x.len(), 0.0);
+        let v = &mut out[start..];
+        // The 4 inputs before x, then x: v_i = e0 z_{i+2} + e1 (z_{i+1} + z_{i+3}) + e2 (z_i + z_{i+4}).
+        let mut before = h;
+        for &xi in &input[..skip] {
+            before = [before[1], before[2], before[3], xi];
+        }
+        let z = |j: usize| if j < 4 { before[j] } else { x[j - 4] };
+        let head = x.len().min(4);
+        for (i, vi) in v[..head].iter_mut().enumerate() {
+            *vi = EQ[0] * z(i + 2) + EQ[1] * (z(i + 1) + z(i + 3)) + EQ[2] * (z(i) + z(i + 4));
+        }
+        for (vi, w) in v[head..].iter_mut().zip(x.windows(5)) {
+            *vi = EQ[0] * w[2] + EQ[1] * (w[1] + w[3]) + EQ[2] * (w[0] + w[4]);
+        }
         let mut st = *state;
-        equalise(hist, count, input, out, |v| c.step::<FMA>(&mut st, v));
+        c.run::<FMA>(&mut st, v);
         *state = st;
+        // The history: the last four inputs.
+        let mut h = before;
+        for &xi in x.iter().rev().take(4).rev() {
+            h = [h[1], h[2], h[3], xi];
+        }
+        *hist = h;
     }
     #[cfg(target_arch = "x86_64")]
     {
@@ -297,6 +326,55 @@ fn equalise(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Blocks of any size give the same output, and the block loop (compact
+    /// state, equaliser pass) the same numbers as the sample-by-sample step.
+    #[test]
+    fn blocks_and_samples_give_the_same_output() {
+        let x: Vec<f64> = (0..3_000)
+            .map(|i| ((i * 7919) % 1000) as f64 / 500.0 - 1.0)
+            .collect();
+        let mut whole = Vec::new();
+        let mut f = WeightingFilter::new(Weighting::Wk, 1000.0).unwrap();
+        f.process(&x, &mut whole);
+        f.finish(&mut whole);
+        let mut pieces = Vec::new();
+        let mut at = 0;
+        for len in [1usize, 1, 2, 3, 5, 8, 13, 100, 999].iter().cycle() {
+            if at >= x.len() {
+                break;
+            }
+            let end = (at + len).min(x.len());
+            f.process(&x[at..end], &mut pieces);
+            at = end;
+        }
+        f.finish(&mut pieces);
+        assert_eq!(whole, pieces);
+        // The plain step, equaliser by hand.
+        let Form::Cascade(c, _) = &f.form else {
+            panic!("Wk at 1 kHz is a cascade")
+        };
+        let mut state = [[0.0; 4]; MAX_SECTIONS];
+        // At rest before the record; the last value held after it.
+        let z = |j: isize| {
+            if j < 0 {
+                0.0
+            } else {
+                x[(j as usize).min(x.len() - 1)]
+            }
+        };
+        let plain: Vec<f64> = (0..x.len() as isize)
+            .map(|n| {
+                let v =
+                    EQ[0] * z(n) + EQ[1] * (z(n - 1) + z(n + 1)) + EQ[2] * (z(n - 2) + z(n + 2));
+                c.step::<false>(&mut state, v)
+            })
+            .collect();
+        assert_eq!(whole.len(), plain.len());
+        for (n, (a, b)) in whole.iter().zip(&plain).enumerate() {
+            assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{n}: {a} vs {b}");
+        }
+    }
 
     #[test]
     fn the_cascade_is_used_at_every_usual_rate() {
