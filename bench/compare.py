@@ -27,11 +27,14 @@ BODYVIB = os.path.join(ROOT, "target", "release", "bodyvib")
 CASES = os.path.join(ROOT, "target", "release", "examples", "peer_cases")
 PEERS = os.path.join(ROOT, "bench", "peers.py")
 
-# This machine's single-core peak and memory bandwidth, for the bounds:
-# 2 FMA ports × 8 doubles (AVX-512) × 2 flops at an assumed 2.6 GHz, and a
-# streaming rate of 10 GB/s. Stated, not measured: the fractions are order
-# of magnitude.
-PEAK_FLOPS = 2 * 8 * 2 * 2.6e9
+# This core's clock and peak FMA rate, measured at the start of the run by
+# `peer_cases machine` (see main); the bounds divide each case's work as
+# counted from the code by them.
+CLOCK_HZ = None
+PEAK_FLOPS = None
+# Copying a file from the page cache (measured with dd, 1 MiB blocks, on this
+# machine: 3.3 GB/s), the bound of reading a record.
+PAGE_CACHE_BYTES_S = 3.3e9
 
 
 def run_json(cmd):
@@ -82,6 +85,9 @@ def main():
     args = ap.parse_args()
     tmp = tempfile.mkdtemp()
     rows = []
+    global CLOCK_HZ, PEAK_FLOPS
+    m = run_json([CASES, "machine"])
+    CLOCK_HZ, PEAK_FLOPS = m["clock_ghz"] * 1e9, m["peak_gflops"] * 1e9
 
     def show(model):
         path = os.path.join(tmp, f"{model}.json")
@@ -91,15 +97,26 @@ def main():
 
     s7 = show("seated7")
     # 1. Modes of seated7, from the file each time.
-    a, b, ca, cb = alternate([CASES, "modes", os.path.join(ROOT, "models", "seated7.toml"), "200"], [args.python, PEERS, "modes", s7, "200"], args.rounds)
+    toml = os.path.join(ROOT, "models", "seated7.toml")
+    a, b, ca, cb = alternate([CASES, "modes", toml, "200"], [args.python, PEERS, "modes", s7, "200"], args.rounds)
     err = agree(sorted(ca["omega_squared"]), sorted(cb["omega_squared"]), 1e-9, "modes")
-    # Bound: a 7×7 generalized symmetric eigenproblem, ~10 n³ flops.
-    rows.append(("1. modes of `seated7` (bodyvib: parse the TOML file, assemble, eigensolve; numpy: read the matrices' JSON, `scipy.linalg.eigh`)", b, a, err, 10 * 7**3 / PEAK_FLOPS / a))
+    # Bound: Cholesky n³/3, L⁻¹KL⁻ᵀ 2n³, tridiagonalisation 4n³/3, QR ~30n²,
+    # shapes and residuals ~6n³ (the file's parsing is not floating-point work).
+    n7 = 7
+    modes_flops = (1 / 3 + 2 + 4 / 3 + 6) * n7**3 + 30 * n7**2
+    rows.append(("1. modes of `seated7` (bodyvib: parse the TOML file, assemble, eigensolve; numpy: read the matrices' JSON, `scipy.linalg.eigh`)", b, a, err, modes_flops / PEAK_FLOPS / a))
+    # 1b. The same from the same file in Python: Lagrange's equations with sympy.
+    a, b, ca, cb = alternate([CASES, "modes", toml, "20"], [args.python, PEERS, "modes-sympy", toml, "3"], max(2, args.rounds // 2))
+    err = agree(sorted(ca["omega_squared"]), sorted(cb["omega_squared"]), 1e-9, "modes (sympy)")
+    rows.append(("1b. the same from the same model file in Python (tomllib, sympy: T and U, M and K as Hessians, `scipy.linalg.eigh`)", b, a, err, modes_flops / PEAK_FLOPS / a))
     # 2. Frequency responses at 10 000 points.
     a, b, ca, cb = alternate([CASES, "frf", "seated7", "10000", "20"], [args.python, PEERS, "frf", s7, "10000", "20"], args.rounds)
     err = max(agree(ca["apparent_mass"], cb["apparent_mass"], 1e-9, "apparent mass"), agree(ca["first_output"], cb["first_output"], 1e-9, "transmissibility"))
-    # Bound: modal superposition, 14 poles × 3 curves × 8 flops a point.
-    rows.append(("2. `seated7` frequency response, 10 000 points, apparent mass and both outputs (numpy: batched `numpy.linalg.solve`)", b, a, err, 10000 * 14 * 3 * 8 / PEAK_FLOPS / a))
+    # Bound: the plan's 14×14 complex eigendecomposition (~25·14³ complex,
+    # ×4 real flops) and, a point, 14 poles × (drive 8 + division 11 +
+    # force 8 + two outputs 16) flops.
+    frf_flops = 100 * 14**3 + 10000 * 14 * 43
+    rows.append(("2. `seated7` frequency response, 10 000 points, apparent mass and both outputs (numpy: batched `numpy.linalg.solve`)", b, a, err, frf_flops / PEAK_FLOPS / a))
     # 3. Population sweep: 10 000 variants, every stiffness and damping × U(0.8, 1.2).
     samples, seed = args.samples, 11
     factors = os.path.join(tmp, "factors.f64")
@@ -125,9 +142,12 @@ def main():
     err = agree(ours[:, 17:24].ravel(), theirs.ravel(), 1e-8, "sweep frequencies")
     err = max(err, agree(ours[:, 25], [p[1] for p in rb["check"]["peaks"]], 1e-6, "sweep apparent-mass peaks"))
     a1, a2, b = statistics.median(t1), statistics.median(t2), statistics.median(tp)
-    # Bound: per variant a 7×7 eigenproblem and a 14×14 complex one (~10 n³ and ~25 n³ flops)
-    # and 200 points × 14 poles × 8 flops.
-    work = samples * (10 * 7**3 + 25 * 8 * 14**3 + 200 * 14 * 8)
+    # Bound: the work of bodyvib's fast path, counted from the code. seated7
+    # splits into groups of 6 and 1 coordinates; a point of the 6-group is the
+    # complex LDLᵀ (35 multiply–subtracts of 8 flops, 15 products of 6), the
+    # two substitutions (2·15·8 + 2·6·6), the force (6·8), 6 reciprocals (~5)
+    # and D itself (21·3): ~820 flops, the 1-group ~20; the modes ~4·(6³ + 1).
+    work = samples * (200 * (820 + 20) + 4 * (6**3 + 1))
     rows.append((f"3. population sweep of `seated7`: {samples} variants, every stiffness and damping × U(0.8, 1.2), modes + 200-point apparent mass (bodyvib `sweep`, one core; numpy loop of `eigh` + batched solve)", b, a1, err, work / PEAK_FLOPS / a1))
     rows.append((f"3b. the same on two cores (bodyvib `--threads 2`: {a1 / a2:.2f}× its one-core speed)", b, a2, err, work / PEAK_FLOPS / a2 / 2))
     # 4. One hour (or --hours) at 1 kHz through seated7-on-cushion.
@@ -148,8 +168,10 @@ def main():
     )
     # The equaliser and lsim's plain first-order hold differ by O((f/fs)²).
     err = agree([ca["acc_rms"]], [cb["acc_rms"]], 5e-3, "head acceleration r.m.s.")
-    # Bound: 18 states, ~(2·18 + 4·18 + 8) flops a sample.
-    rows.append((f"4. {args.hours:g} h at 1 kHz of floor acceleration through `seated7-on-cushion`, head acceleration (scipy: `scipy.signal.lsim`)", b, a, err, n * (2 * 18 + 4 * 18 + 8) / PEAK_FLOPS / a))
+    # Bound: 18 states, ~(2·18 + 4·18 + 8) flops a sample, or the recursion's
+    # latency, two dependent FMAs (8 cycles) a sample, whichever is longer.
+    sim_bound = max(n * (2 * 18 + 4 * 18 + 8) / PEAK_FLOPS, n * 8 / CLOCK_HZ)
+    rows.append((f"4. {args.hours:g} h at 1 kHz of floor acceleration through `seated7-on-cushion`, head acceleration (scipy: `scipy.signal.lsim`)", b, a, err, sim_bound / a))
     # 5. ISO 2631-1 evaluation of a 1 h and a 24 h record at 1 kHz (float WAV), with peak memory.
     for hours in args.exposure_hours:
         n = int(hours * 3600 * 1000)
@@ -171,8 +193,11 @@ def main():
         # to a fraction of a per cent.
         err = max(agree([ours["a_w"]], [c["a_w"]], 2e-3, "a_w"), agree([ours["vdv"]], [c["vdv"]], 5e-3, "VDV"), agree([ours["mtvv"]], [c["mtvv"]], 5e-3, "MTVV"))
         a, b = statistics.median(ta), statistics.median(tb)
-        # Bound: streaming 4 bytes a sample from the page cache at ~10 GB/s.
-        rows.append((f"5. ISO 2631-1 of a {hours:g} h record at 1 kHz (Wk, a_w, VDV, MTVV; float WAV) — peak memory: bodyvib {ma / 2**20:.0f} MiB, phonometry {mb / 2**20:.0f} MiB (bodyvib: whole process; phonometry: `apply_weighting`, `vibration_dose_value`, `mtvv`)", b, a, err, 4 * n / 10e9 / a))
+        # Bound: the weighting is a recursion, each biquad's feedback one FMA
+        # (4 cycles) a sample, the four sections pipelined; reading 4 bytes a
+        # sample from the page cache; whichever is longer.
+        exposure_bound = max(n * 4 / CLOCK_HZ, 4 * n / PAGE_CACHE_BYTES_S)
+        rows.append((f"5. ISO 2631-1 of a {hours:g} h record at 1 kHz (Wk, a_w, VDV, MTVV; float WAV) — peak memory: bodyvib {ma / 2**20:.0f} MiB, phonometry {mb / 2**20:.0f} MiB (bodyvib: whole process; phonometry: `apply_weighting`, `vibration_dose_value`, `mtvv`)", b, a, err, exposure_bound / a))
     write(args.out, rows)
 
 
@@ -215,9 +240,11 @@ def write(path, rows):
         "Each case runs in bodyvib and in its Python peer alternately (A B A B), several",
         "repetitions each; the table gives the median time of one repetition. The results",
         "are checked against each other inside the run (the largest relative difference is",
-        "given) and the script fails if they disagree. The bound is the floating-point work",
-        "the case needs over this core's assumed peak (2 × 8-wide FMA at 2.6 GHz), so the",
-        "last column says how far from the limit bodyvib is (order of magnitude).",
+        "given) and the script fails if they disagree. The bound is the work the case",
+        "needs, counted from the code (comments in `bench/compare.py`), over this core's",
+        f"measured peak ({PEAK_FLOPS / 1e9:.0f} Gflop/s of FMAs, clock {CLOCK_HZ / 1e9:.2f} GHz; `peer_cases machine`),",
+        "or the latency of a recursion, or reading the file, whichever is longer: the",
+        "last column says how far from that limit bodyvib is.",
         "",
         "| case | peer | bodyvib | ratio | agreement | fraction of the bound |",
         "|---|---|---|---|---|---|",
@@ -232,8 +259,16 @@ def write(path, rows):
         "the Python interpreter with numpy, scipy and phonometry loaded).",
         "",
     ]
+    # The notes (why a target is missed, what was done) are written by hand:
+    # kept from the file being replaced.
+    notes = ""
+    if os.path.exists(path):
+        old = open(path).read()
+        at = old.find("\n## ")
+        if at >= 0:
+            notes = old[at + 1:]
     with open(path, "w") as f:
-        f.write("\n".join(lines))
+        f.write("\n".join(lines) + ("\n" + notes if notes else ""))
     print("\n".join(lines))
 
 

@@ -5,6 +5,7 @@ with numpy/scipy, each run REPEAT times in this process; prints JSON with
 each repetition's time (s) and the numbers checked against bodyvib.
 
     peers.py modes SYSTEM.json REPEAT          read M, K from the file, scipy.linalg.eigh
+    peers.py modes-sympy MODEL.toml REPEAT     Lagrange's equations of the file's energies with sympy, then eigh
     peers.py frf SYSTEM.json POINTS REPEAT     batched numpy.linalg.solve at POINTS log-spaced 0.3-20 Hz
     peers.py simulate SYSTEM.json INPUT FS OUTPUT REPEAT   scipy.signal.lsim of the head acceleration
 
@@ -39,6 +40,51 @@ def case_modes(path, repeat):
         t = time.perf_counter()
         sysj = load(path)
         M, K = np.array(sysj["mass"]), np.array(sysj["stiffness"])
+        w2 = scipy.linalg.eigh(K, M, eigvals_only=True)
+        times.append(time.perf_counter() - t)
+    return times, {"omega_squared": list(map(float, w2))}
+
+
+def case_modes_sympy(path, repeat):
+    """What a Python user does to go from the model file (the energies, as
+    in the seed paper) to the modes: tomllib for the file, sympy for
+    T = ½ Σ m (d motion/dt)² and U = ½ Σ k stretch², M and K as their
+    Hessians in the velocities and the coordinates, then scipy.linalg.eigh.
+    Handles the energy form of the format (coordinates, inputs, inertias,
+    elements, parameters as numbers or expressions), which seated7 uses."""
+    import tomllib
+
+    import sympy
+
+    times, w2 = [], None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        with open(path, "rb") as f:
+            model = tomllib.load(f)
+        names = [c["name"] for c in model["coordinates"]]
+        q = sympy.symbols(names)
+        qd = sympy.symbols([n + "_dot" for n in names])
+        inputs = {u["symbol"]: 0 for u in model.get("inputs", [])}
+        expr = lambda text: sympy.sympify(str(text).replace("^", "**"))
+        # Parameters, in dependency order (expressions of other parameters).
+        raw = model["parameters"]
+        values, pending = {}, dict(raw)
+        while pending:
+            for name, v in list(pending.items()):
+                e = expr(v).subs(values)
+                if not e.free_symbols & {sympy.Symbol(k) for k in pending}:
+                    values[sympy.Symbol(name)] = float(e)
+                    del pending[name]
+        T, U = 0, 0
+        for i in model.get("inertias", []):
+            motion = expr(i["motion"]).subs(values).subs(inputs)
+            v = sum(sympy.diff(motion, qi) * qdi for qi, qdi in zip(q, qd))
+            T += expr(i["value"]).subs(values) * v**2 / 2
+        for e in model.get("elements", []):
+            if "stiffness" in e:
+                U += expr(e["stiffness"]).subs(values) * expr(e["stretch"]).subs(values).subs(inputs) ** 2 / 2
+        M = np.array(sympy.hessian(T, qd), dtype=float)
+        K = np.array(sympy.hessian(U, q), dtype=float)
         w2 = scipy.linalg.eigh(K, M, eigvals_only=True)
         times.append(time.perf_counter() - t)
     return times, {"omega_squared": list(map(float, w2))}
@@ -158,6 +204,8 @@ def main():
     a = sys.argv[1:]
     if a[0] == "modes":
         times, check = case_modes(a[1], int(a[2]))
+    elif a[0] == "modes-sympy":
+        times, check = case_modes_sympy(a[1], int(a[2]))
     elif a[0] == "frf":
         times, check = case_frf(a[1], int(a[2]), int(a[3]))
     elif a[0] == "sweep":

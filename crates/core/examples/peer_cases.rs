@@ -8,6 +8,8 @@
 //! peer_cases simulate MODEL INPUT FS OUTPUT REPEAT   time response to a raw f64 little-endian record
 //! peer_cases sweep-setup MODEL SAMPLES SEED FACTORS  write each variant's factors (raw f64) and
 //!     print the matrices' parts per stiffness and damping parameter (they enter linearly)
+//! peer_cases machine                      measure this core: the clock (from the 4-cycle
+//!     latency of dependent FMAs) and the peak FMA rate (12 independent chains, widest vectors)
 //! ```
 
 use std::time::Instant;
@@ -220,7 +222,95 @@ fn main() {
             );
             return;
         }
+        "machine" => {
+            let (ghz, gflops) = machine();
+            println!("{{\"clock_ghz\":{ghz:.3},\"peak_gflops\":{gflops:.1}}}");
+            return;
+        }
         other => fail(&format!("unknown case `{other}`")),
     }
     println!("{{\"times\":{},\"check\":{check}}}", json_list(&times));
+}
+
+/// The clock (GHz), from a chain of dependent scalar FMAs taken to have the
+/// 4-cycle latency of every Intel core since Skylake and AMD's since Zen, and
+/// the peak rate (Gflop/s) of 12 independent chains of the widest FMA.
+fn machine() -> (f64, f64) {
+    // Fused only where the processor has FMA (else mul_add is a library call).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    fn chain(n: u64, mut x: f64, m: f64, c: f64) -> f64 {
+        for _ in 0..n {
+            x = x.mul_add(m, c);
+        }
+        x
+    }
+    let n = 200_000_000u64;
+    let (m, c) = (
+        std::hint::black_box(0.999_999_9),
+        std::hint::black_box(1e-9),
+    );
+    let t = Instant::now();
+    #[cfg(target_arch = "x86_64")]
+    let x = if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the processor has FMA, checked just above.
+        unsafe { chain(n, 1.0, m, c) }
+    } else {
+        return (f64::NAN, f64::NAN);
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let x = (0..n).fold(1.0f64, |x, _| x.mul_add(m, c));
+    let ghz = 4.0 * n as f64 / t.elapsed().as_secs_f64() / 1e9;
+    std::hint::black_box(x);
+    (ghz, peak_gflops())
+}
+
+#[cfg(target_arch = "x86_64")]
+fn peak_gflops() -> f64 {
+    use std::arch::x86_64::*;
+    #[target_feature(enable = "avx512f")]
+    fn avx512(n: u64) -> f64 {
+        let (m, c) = (_mm512_set1_pd(0.999_999_9), _mm512_set1_pd(1e-9));
+        let mut a = [_mm512_set1_pd(1.0); 12];
+        for _ in 0..n {
+            for v in a.iter_mut() {
+                *v = _mm512_fmadd_pd(*v, m, c);
+            }
+        }
+        a.iter().map(|v| _mm512_reduce_add_pd(*v)).sum()
+    }
+    #[target_feature(enable = "avx2,fma")]
+    fn avx2(n: u64) -> f64 {
+        let (m, c) = (_mm256_set1_pd(0.999_999_9), _mm256_set1_pd(1e-9));
+        let mut a = [_mm256_set1_pd(1.0); 12];
+        for _ in 0..n {
+            for v in a.iter_mut() {
+                *v = _mm256_fmadd_pd(*v, m, c);
+            }
+        }
+        let mut out = [0.0; 4];
+        // SAFETY: out holds four doubles.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), a[0]) };
+        out.iter().sum()
+    }
+    let n = 50_000_000u64;
+    let t = Instant::now();
+    let (sink, width) = if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the processor has AVX-512F, checked just above.
+        (unsafe { avx512(n) }, 8.0)
+    } else if std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma")
+    {
+        // SAFETY: the processor has AVX2 and FMA, checked just above.
+        (unsafe { avx2(n) }, 4.0)
+    } else {
+        return f64::NAN;
+    };
+    std::hint::black_box(sink);
+    n as f64 * 12.0 * width * 2.0 / t.elapsed().as_secs_f64() / 1e9
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn peak_gflops() -> f64 {
+    f64::NAN
 }

@@ -305,6 +305,13 @@ impl Metrics {
     }
 }
 
+/// The larger of two finite values. Not f64::max, whose NaN rule costs
+/// three instructions where this is one (the samples are finite).
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a { b } else { a }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -414,11 +421,4 @@ mod tests {
         assert!((s.mtvv - 0.5f64.sqrt()).abs() < 1e-12);
         assert_eq!(Metrics::new(10.0, 1.0).summary().rms, 0.0);
     }
-}
-
-/// The larger of two finite values. Not f64::max, whose NaN rule costs
-/// three instructions where this is one (the samples are finite).
-#[inline(always)]
-fn larger(a: f64, b: f64) -> f64 {
-    if b > a { b } else { a }
 }
