@@ -126,29 +126,33 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     emit(args.out.output.as_deref(), &csv)
 }
 
-/// One CSV row: the index, the varied parameters' values in their shortest
-/// exact form (ryu; `format!` took a fifth of a 10 000-variant sweep), the
-/// natural frequencies to ten digits and the apparent-mass peak to seven.
+/// One CSV row: the index, the varied parameters' values, the natural
+/// frequencies and the apparent-mass peak, each number in its shortest form
+/// that reads back exactly (ryu; `format!` took a fifth of a 10 000-variant
+/// sweep).
 fn row(r: &Variant, n_modes: usize) -> String {
-    let mut line = String::with_capacity(32 * (r.values.len() + n_modes + 3));
+    let mut line = String::with_capacity(24 * (r.values.len() + n_modes + 3));
     let mut shortest = ryu::Buffer::new();
-    // write! into the string: no allocation per number. Writing to a
-    // String cannot fail.
-    let _ = write!(line, "{}", r.index);
-    for &v in &r.values {
+    let mut number = |line: &mut String, v: f64| {
         line.push(',');
         line.push_str(if v.is_finite() {
             shortest.format_finite(v)
         } else {
             "NaN"
         });
+    };
+    line.push_str(&r.index.to_string());
+    for &v in &r.values {
+        number(&mut line, v);
     }
     for k in 0..n_modes {
-        let _ = match r.frequencies_hz.get(k) {
-            Some(f) => write!(line, ",{f:.9e}"),
-            None => write!(line, ","),
-        };
+        match r.frequencies_hz.get(k) {
+            Some(&f) => number(&mut line, f),
+            None => line.push(','),
+        }
     }
-    let _ = writeln!(line, ",{:.6e},{:.6e}", r.peak_hz, r.peak_apparent_mass);
+    number(&mut line, r.peak_hz);
+    number(&mut line, r.peak_apparent_mass);
+    line.push('\n');
     line
 }

@@ -199,7 +199,9 @@ fn groups<L: Lanes, const N: usize>(
         Z::quad(w, w2, sys.k[at], sys.c[at], sys.m[at])
     };
     let width = L::WIDTH;
-    let mut lanes = vec![0.0; 3 * width];
+    // The frequencies in, then the force's parts and the growth out.
+    let mut lanes = [0.0; 3 * 8];
+    let lanes = &mut lanes[..3 * width];
     for ((omega, out), bad) in omega
         .chunks(width)
         .zip(out.chunks_mut(width))
@@ -207,7 +209,7 @@ fn groups<L: Lanes, const N: usize>(
     {
         lanes[..width].fill(omega[omega.len() - 1]);
         lanes[..omega.len()].copy_from_slice(omega);
-        let w = L::load(&lanes);
+        let w = L::load(lanes);
         let w2 = w.mul(w).neg();
         let mut growth = L::splat(0.0);
         for j in 0..n {
@@ -258,6 +260,7 @@ fn groups<L: Lanes, const N: usize>(
             force = force.sub_mul(g[i].neg(), x[i]);
         }
         let (fr, rest) = lanes.split_at_mut(width);
+        // (3 × 8 is room for the widest lanes.)
         let (fi, gr) = rest.split_at_mut(width);
         force.0.store(fr);
         force.1.store(fi);

@@ -60,12 +60,14 @@ fn backward(l: &[f64], n: usize, x: &mut [f64]) {
     }
 }
 
-/// The rows and columns `group` of the n×n row-major `a`.
-fn sub_matrix(a: &[f64], n: usize, group: &[usize]) -> Vec<f64> {
-    group
-        .iter()
-        .flat_map(|&i| group.iter().map(move |&j| a[i * n + j]))
-        .collect()
+/// The rows and columns `group` of the n×n row-major `a`, into `out`.
+fn sub_matrix_into(a: &[f64], n: usize, group: &[usize], out: &mut Vec<f64>) {
+    out.clear();
+    out.extend(
+        group
+            .iter()
+            .flat_map(|&i| group.iter().map(move |&j| a[i * n + j])),
+    );
 }
 
 fn mat_vec(a: &[f64], n: usize, x: &[f64]) -> Vec<f64> {
@@ -126,17 +128,46 @@ pub(crate) fn evaluate(
     e: &[f64],
     omega_rad_s: &[f64],
 ) -> Option<Result<Outcome, AnalysisError>> {
+    SCRATCH.with(|scratch| {
+        let mut scratch = scratch.borrow_mut();
+        evaluate_in(affine, x, e, omega_rad_s, &mut scratch)
+    })
+}
+
+/// Buffers reused from one variant to the next on a thread (allocation was
+/// a tenth of a variant's time).
+#[derive(Default)]
+struct Scratch {
+    blocks: Vec<[Vec<f64>; 3]>,
+    f: Vec<c64>,
+    part: Vec<c64>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+fn evaluate_in(
+    affine: &Affine,
+    x: &[f64],
+    e: &[f64],
+    omega_rad_s: &[f64],
+    scratch: &mut Scratch,
+) -> Option<Result<Outcome, AnalysisError>> {
     let (n, m) = (affine.n, affine.m);
     let qq = |kind| affine.block(x, 0, kind);
     let (k, c, mass) = (qq(0), qq(1), qq(2));
+    let Scratch { blocks, f, part } = scratch;
     // K, C and M are block diagonal over the groups.
-    let blocks: Vec<[Vec<f64>; 3]> = affine
-        .groups
-        .iter()
-        .map(|group| [k, c, mass].map(|a| sub_matrix(a, n, group)))
-        .collect();
+    blocks.resize_with(affine.groups.len(), Default::default);
+    for (group, b) in affine.groups.iter().zip(blocks.iter_mut()) {
+        for (dst, a) in b.iter_mut().zip([k, c, mass]) {
+            sub_matrix_into(a, n, group, dst);
+        }
+    }
+    let blocks = &blocks[..affine.groups.len()];
     let mut lambdas = Vec::with_capacity(n);
-    for (group, [kb, _, mb]) in affine.groups.iter().zip(&blocks) {
+    for (group, [kb, _, mb]) in affine.groups.iter().zip(blocks) {
         lambdas.extend(omega_squared(kb, mb, group.len())?);
     }
     lambdas.sort_by(f64::total_cmp);
@@ -186,12 +217,14 @@ pub(crate) fn evaluate(
         euu + 2.0 * dot(&qu_e[kind], &r) + dot(&r, &mat_vec(xq, n, &r))
     });
     // D(s) is block diagonal over the groups: F = S(s) + Σ_groups g_bᵀ W_b.
-    let mut f = vec![c64::new(0.0, 0.0); omega_rad_s.len()];
-    for (w, f) in omega_rad_s.iter().zip(f.iter_mut()) {
-        *f = c64::new(s[0] - w * w * s[2], w * s[1]);
-    }
-    let mut part = vec![c64::new(0.0, 0.0); omega_rad_s.len()];
-    for (group, [kb, cb, mb]) in affine.groups.iter().zip(&blocks) {
+    f.clear();
+    f.extend(
+        omega_rad_s
+            .iter()
+            .map(|w| c64::new(s[0] - w * w * s[2], w * s[1])),
+    );
+    part.resize(omega_rad_s.len(), c64::new(0.0, 0.0));
+    for (group, [kb, cb, mb]) in affine.groups.iter().zip(blocks) {
         let pick_g = |v: &[f64]| -> Vec<f64> { group.iter().map(|&i| v[i]).collect() };
         let (g1, g2) = (pick_g(&g[0]), pick_g(&g[1]));
         if g1.iter().chain(&g2).all(|v| *v == 0.0) {
@@ -206,10 +239,10 @@ pub(crate) fn evaluate(
             g: [&zero, &g1, &g2],
             s: [0.0; 3],
         };
-        if let Err(err) = forces(&sys, omega_rad_s, &mut part) {
+        if let Err(err) = forces(&sys, omega_rad_s, part) {
             return Some(Err(err));
         }
-        f.iter_mut().zip(&part).for_each(|(f, p)| *f += p);
+        f.iter_mut().zip(part.iter()).for_each(|(f, p)| *f += p);
     }
     // |apparent mass| = |F| / ω² (the input's acceleration is −ω² per unit
     // displacement), compared squared.
