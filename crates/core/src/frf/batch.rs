@@ -468,4 +468,51 @@ mod tests {
             AnalysisError::NoConvergence("the force solve (inconsistent sizes)").to_string()
         );
     }
+
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Random mass–spring–damper systems (M positive definite, K and C
+        /// positive semi-definite, dense couplings) at random frequencies:
+        /// the batched unpivoted solve agrees with the pivoted one.
+        #[test]
+        fn random_systems_agree_with_pivoted_solves(
+            n in 1usize..=14,
+            seed in any::<u64>(),
+            lo in 0.1f64..5.0,
+        ) {
+            let mut x = seed | 1;
+            let mut next = || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x >> 11) as f64 / (1u64 << 53) as f64
+            };
+            // A Bᵀ B + d I, symmetric positive (semi-)definite.
+            let mut gram = |scale: f64, shift: f64| -> Vec<f64> {
+                let b: Vec<f64> = (0..n * n).map(|_| next() - 0.5).collect();
+                let mut a = vec![0.0; n * n];
+                for i in 0..n {
+                    for j in 0..n {
+                        a[i * n + j] = scale * (0..n).map(|k| b[k * n + i] * b[k * n + j]).sum::<f64>();
+                    }
+                    a[i * n + i] += shift;
+                }
+                a
+            };
+            let m = gram(1.0, 1.0);
+            let k = gram(1e4, 1e3);
+            let c = gram(20.0, 0.0);
+            let g: [Vec<f64>; 3] = std::array::from_fn(|_| (0..n).map(|_| next() - 0.5).collect());
+            let sys = ForceSystem { n, k: &k, c: &c, m: &m, g: [&g[0], &g[1], &g[2]], s: [1.0, 0.5, -2.0] };
+            let w: Vec<f64> = (0..19).map(|i| lo * (1.3f64).powi(i)).collect();
+            let mut out = vec![c64::new(0.0, 0.0); w.len()];
+            forces(&sys, &w, &mut out).unwrap();
+            for (wi, f) in w.iter().zip(&out) {
+                let p = pivoted(&sys, *wi).unwrap();
+                prop_assert!((f - p).norm() <= 1e-8 * p.norm().max(1e-300), "n = {n}, ω = {wi}: {f} vs {p}");
+            }
+        }
+    }
 }
