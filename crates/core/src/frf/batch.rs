@@ -1,13 +1,15 @@
-//! The force on the body at many frequencies by direct solves, eight
-//! frequencies at a time.
+//! The force on the body at many frequencies by direct solves, a vector
+//! register's worth of frequencies at a time (eight with AVX-512, four with
+//! AVX2).
 //!
 //! At s = jω the coordinates solve D(s) W = −g(s) with D = K + sC + s²M
 //! (complex symmetric) and the force is F = S(s) + g(s)ᵀ W (the split of
 //! [`super::plan`]). D is factorised as L Δ Lᵀ without pivoting, which keeps
-//! the symmetry and halves the work of a pivoted LU. Eight frequencies
-//! share every instruction: each matrix entry is held as eight real and
-//! eight imaginary parts ([`super::lanes`]), so the elimination is the
-//! same straight-line arithmetic in every lane and vectorises whole.
+//! the symmetry and halves the work of a pivoted LU. The frequencies of a
+//! group share every instruction: each matrix entry is held as a register
+//! of real parts and one of imaginary parts ([`super::lanes`]), so the
+//! elimination is the same straight-line arithmetic in every lane and
+//! vectorises whole.
 //!
 //! Without pivoting a small pivot can grow the factors. Every lane whose
 //! multipliers exceed [`GROWTH`] in magnitude, or whose force is not finite,

@@ -1,5 +1,5 @@
-//! Eight doubles operated on together: one AVX-512 register, two AVX2
-//! registers, or a plain array. The batched solver of [`super::batch`] is
+//! Doubles operated on together: one AVX-512 register (eight), one AVX2
+//! register (four), or a plain array (eight). The batched solver of [`super::batch`] is
 //! written once against [`Lanes`]; written with plain arrays instead, the
 //! compiler vectorised some of its loops across the matrix index (with
 //! gathers and scatters) rather than across the frequencies. (Sixteen
@@ -98,96 +98,6 @@ mod x86 {
 
     use super::Lanes;
 
-    /// R registers of one width, with the intrinsics of that width.
-    /// Written out per register (no closures: a closure is compiled apart
-    /// from the function with the target features).
-    macro_rules! registers {
-        ($name:ident, $reg:ty, $r:literal, $per:literal, $set1:ident, $loadu:ident,
-         $storeu:ident, $add:ident, $sub:ident, $mul:ident, $fmadd:ident, $div:ident,
-         $max:ident) => {
-            #[derive(Clone, Copy)]
-            pub(crate) struct $name([$reg; $r]);
-
-            // SAFETY (every method): values of this type are made and used
-            // only in code that runs after the processor was found to have
-            // the features (the solver's dispatch checks); loads and stores
-            // stay within a[..WIDTH], which the asserts hold.
-            impl Lanes for $name {
-                const WIDTH: usize = $r * $per;
-                #[inline(always)]
-                fn splat(x: f64) -> Self {
-                    $name([unsafe { $set1(x) }; $r])
-                }
-                #[inline(always)]
-                fn load(a: &[f64]) -> Self {
-                    assert!(a.len() >= Self::WIDTH);
-                    let p = a.as_ptr();
-                    let mut out = [unsafe { $set1(0.0) }; $r];
-                    for q in 0..$r {
-                        out[q] = unsafe { $loadu(p.add(q * $per)) };
-                    }
-                    $name(out)
-                }
-                #[inline(always)]
-                fn store(self, a: &mut [f64]) {
-                    assert!(a.len() >= Self::WIDTH);
-                    let p = a.as_mut_ptr();
-                    for q in 0..$r {
-                        unsafe { $storeu(p.add(q * $per), self.0[q]) };
-                    }
-                }
-                #[inline(always)]
-                fn add(self, b: Self) -> Self {
-                    let mut out = self.0;
-                    for q in 0..$r {
-                        out[q] = unsafe { $add(self.0[q], b.0[q]) };
-                    }
-                    $name(out)
-                }
-                #[inline(always)]
-                fn sub(self, b: Self) -> Self {
-                    let mut out = self.0;
-                    for q in 0..$r {
-                        out[q] = unsafe { $sub(self.0[q], b.0[q]) };
-                    }
-                    $name(out)
-                }
-                #[inline(always)]
-                fn mul(self, b: Self) -> Self {
-                    let mut out = self.0;
-                    for q in 0..$r {
-                        out[q] = unsafe { $mul(self.0[q], b.0[q]) };
-                    }
-                    $name(out)
-                }
-                #[inline(always)]
-                fn mul_add(self, b: Self, c: Self) -> Self {
-                    let mut out = self.0;
-                    for q in 0..$r {
-                        out[q] = unsafe { $fmadd(self.0[q], b.0[q], c.0[q]) };
-                    }
-                    $name(out)
-                }
-                #[inline(always)]
-                fn recip(self) -> Self {
-                    let mut out = self.0;
-                    for q in 0..$r {
-                        out[q] = unsafe { $div($set1(1.0), self.0[q]) };
-                    }
-                    $name(out)
-                }
-                #[inline(always)]
-                fn max(self, b: Self) -> Self {
-                    let mut out = self.0;
-                    for q in 0..$r {
-                        out[q] = unsafe { $max(self.0[q], b.0[q]) };
-                    }
-                    $name(out)
-                }
-            }
-        };
-    }
-
     /// One AVX-512 register (a struct of its own: as a one-element array the
     /// compiler keeps it in memory more often, measured 40 % slower).
     #[derive(Clone, Copy)]
@@ -239,19 +149,54 @@ mod x86 {
         }
     }
 
-    registers!(
-        Avx2,
-        __m256d,
-        2,
-        4,
-        _mm256_set1_pd,
-        _mm256_loadu_pd,
-        _mm256_storeu_pd,
-        _mm256_add_pd,
-        _mm256_sub_pd,
-        _mm256_mul_pd,
-        _mm256_fmadd_pd,
-        _mm256_div_pd,
-        _mm256_max_pd
-    );
+    /// One AVX2 register: four lanes (as two registers in an array, eight
+    /// lanes ran three times slower, the compiler keeping the pair in memory).
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx2(__m256d);
+
+    // SAFETY (every method): values of this type are made and used only in
+    // code that runs after the processor was found to have AVX2 and FMA
+    // (the solver's dispatch checks); loads and stores stay within
+    // a[..WIDTH], which the asserts hold.
+    impl Lanes for Avx2 {
+        const WIDTH: usize = 4;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            Avx2(unsafe { _mm256_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn load(a: &[f64]) -> Self {
+            assert!(a.len() >= 4);
+            Avx2(unsafe { _mm256_loadu_pd(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn store(self, a: &mut [f64]) {
+            assert!(a.len() >= 4);
+            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) }
+        }
+        #[inline(always)]
+        fn add(self, b: Self) -> Self {
+            Avx2(unsafe { _mm256_add_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn sub(self, b: Self) -> Self {
+            Avx2(unsafe { _mm256_sub_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn mul(self, b: Self) -> Self {
+            Avx2(unsafe { _mm256_mul_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            Avx2(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn recip(self) -> Self {
+            Avx2(unsafe { _mm256_div_pd(_mm256_set1_pd(1.0), self.0) })
+        }
+        #[inline(always)]
+        fn max(self, b: Self) -> Self {
+            Avx2(unsafe { _mm256_max_pd(self.0, b.0) })
+        }
+    }
 }
