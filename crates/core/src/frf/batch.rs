@@ -4,15 +4,15 @@
 //!
 //! At s = jω the coordinates solve D(s) W = −g(s) with D = K + sC + s²M
 //! (complex symmetric) and the force is F = S(s) + g(s)ᵀ W (the split of
-//! [`super::plan`]). D is factorised as L Δ Lᵀ without pivoting, which keeps
+//! [`super::Plan`]). D is factorised as L Δ Lᵀ without pivoting, which keeps
 //! the symmetry and halves the work of a pivoted LU. The frequencies of a
 //! group share every instruction: each matrix entry is held as a register
-//! of real parts and one of imaginary parts ([`super::lanes`]), so the
+//! of real parts and one of imaginary parts (module `lanes`), so the
 //! elimination is the same straight-line arithmetic in every lane and
 //! vectorises whole.
 //!
 //! Without pivoting a small pivot can grow the factors. Every lane whose
-//! multipliers exceed [`GROWTH`] in magnitude, or whose force is not finite,
+//! multipliers exceed 10³ in magnitude, or whose force is not finite,
 //! is solved again with a partially pivoted LU.
 
 #![allow(clippy::needless_range_loop)] // the factorisation reads best by index

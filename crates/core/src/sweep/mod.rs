@@ -6,7 +6,7 @@
 //! the seed and `i`), so a sweep gives the same rows whatever the number of
 //! threads or the order they run in.
 //!
-//! [`Sweep`] prepares a sweep once and takes the fast path of [`affine`]
+//! [`Sweep`] prepares a sweep once and takes the fast path (module `affine`)
 //! when the model allows it; [`variant`] is the general path, which
 //! evaluates every expression and runs the full analyses.
 
