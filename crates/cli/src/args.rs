@@ -246,7 +246,8 @@ pub enum ContextArg {
 
 #[derive(Debug, Args)]
 pub struct OutputArgs {
-    /// Write to FILE instead of standard output (written whole or not at all).
+    /// Write to FILE instead of standard output (written whole or not at all;
+    /// `-` is standard output).
     #[arg(long, short = 'o', value_name = "FILE")]
     pub output: Option<PathBuf>,
 }

@@ -6,9 +6,9 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 /// Writes `text` to `path` (atomically: a temporary file in the same folder,
-/// then a rename) or to standard output.
+/// then a rename) or to standard output (no path, or `-`, as in most tools).
 pub fn emit(path: Option<&Path>, text: &str) -> Result<()> {
-    match path {
+    match path.filter(|p| p.as_os_str() != "-") {
         None => {
             let mut stdout = std::io::stdout().lock();
             stdout.write_all(text.as_bytes())?;

@@ -2,7 +2,7 @@
 
 use serde_json::Value;
 
-use crate::util::{Dir, bodyvib, variant};
+use crate::util::{Dir, bodyvib, bodyvib_in, variant};
 
 const PRESETS: [&str; 9] = [
     "seated7",
@@ -376,6 +376,37 @@ fn frf_linear_spacing() {
             w[1]
         );
     }
+}
+
+/// `--output -` is standard output, as in most tools: no file called `-`.
+#[test]
+fn output_dash_is_standard_output() {
+    let dir = Dir::new();
+    let printed = bodyvib(&["frf", "seated7", "--format", "csv"])
+        .ok()
+        .to_string();
+    for args in [
+        &["frf", "seated7", "--format", "csv", "--output", "-"][..],
+        &["frf", "seated7", "--format", "csv", "-o", "-"][..],
+    ] {
+        let run = bodyvib_in(Some(dir.path()), args);
+        assert_eq!(run.ok(), printed);
+    }
+    let run = bodyvib_in(
+        Some(dir.path()),
+        &[
+            "sweep",
+            "seated7",
+            "--vary",
+            "k1z=0.9..1.1",
+            "--samples",
+            "2",
+            "--output",
+            "-",
+        ],
+    );
+    assert!(run.ok().starts_with("variant,k1z,"));
+    assert!(dir.listing().is_empty(), "{:?}", dir.listing());
 }
 
 #[test]
