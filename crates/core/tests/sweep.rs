@@ -128,8 +128,54 @@ c = "2*zeta*(k*m)^0.5"
 }
 
 #[test]
-fn a_bad_grid_is_a_setup_error() {
+fn a_bad_grid_or_variation_is_a_setup_error() {
     let model = presets::load("seated7").unwrap();
     let err = Sweep::new(&model, &[], 1, &[1.0, -2.0]).unwrap_err();
     assert!(err.to_string().starts_with("sweep: "), "{err}");
+    let f = [1.0, 2.0];
+    let n = model.parameters.len();
+    let err = Sweep::new(
+        &model,
+        &[Vary {
+            parameter: n,
+            lo: 1.0,
+            hi: 1.0,
+        }],
+        1,
+        &f,
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        format!("sweep: the model has no parameter number {n} (it has {n})")
+    );
+    let k = model
+        .parameters
+        .iter()
+        .position(|p| p.name == "k1z")
+        .unwrap();
+    for (lo, hi) in [
+        (0.0, 1.0),
+        (1.2, 0.8),
+        (0.5, f64::INFINITY),
+        (f64::NAN, 1.0),
+    ] {
+        let err = Sweep::new(
+            &model,
+            &[Vary {
+                parameter: k,
+                lo,
+                hi,
+            }],
+            1,
+            &f,
+        )
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "sweep: parameter `k1z`: the factors must satisfy 0 < lo <= hi (finite), not {lo}..{hi}"
+            )
+        );
+    }
 }

@@ -64,6 +64,26 @@ pub enum SweepError {
         /// The analysis error.
         source: Box<AnalysisError>,
     },
+    /// A [`Vary`] names no parameter of the model.
+    #[error("sweep: the model has no parameter number {parameter} (it has {count})")]
+    NoParameter {
+        /// The index given.
+        parameter: usize,
+        /// How many parameters the model has.
+        count: usize,
+    },
+    /// A [`Vary`]'s factors are not 0 < lo ≤ hi, finite.
+    #[error(
+        "sweep: parameter `{name}`: the factors must satisfy 0 < lo <= hi (finite), not {lo}..{hi}"
+    )]
+    BadRange {
+        /// The parameter's name.
+        name: String,
+        /// The least factor given.
+        lo: f64,
+        /// The greatest factor given.
+        hi: f64,
+    },
     /// An analysis failed.
     #[error("variant {index}: {source}")]
     Analysis {
@@ -104,6 +124,21 @@ impl<'a> Sweep<'a> {
             source: Box::new(source),
         };
         check_list(grid_hz).map_err(setup)?;
+        for v in vary {
+            let Some(p) = model.parameters.get(v.parameter) else {
+                return Err(SweepError::NoParameter {
+                    parameter: v.parameter,
+                    count: model.parameters.len(),
+                });
+            };
+            if !(v.lo > 0.0 && v.hi >= v.lo && v.hi.is_finite()) {
+                return Err(SweepError::BadRange {
+                    name: p.name.clone(),
+                    lo: v.lo,
+                    hi: v.hi,
+                });
+            }
+        }
         let base = model.assemble().map_err(|source| SweepError::Model {
             index: 0,
             source: Box::new(source),
@@ -203,7 +238,11 @@ pub fn variant(
     let f = factors(vary, seed, index);
     let mut scale = vec![1.0; model.parameters.len()];
     for (v, &x) in vary.iter().zip(&f) {
-        scale[v.parameter] *= x;
+        let count = scale.len();
+        *scale.get_mut(v.parameter).ok_or(SweepError::NoParameter {
+            parameter: v.parameter,
+            count,
+        })? *= x;
     }
     let m_err = |source| SweepError::Model {
         index,
