@@ -98,105 +98,76 @@ mod x86 {
 
     use super::Lanes;
 
-    /// One AVX-512 register (a struct of its own: as a one-element array the
-    /// compiler keeps it in memory more often, measured 40 % slower).
-    #[derive(Clone, Copy)]
-    pub(crate) struct Avx512(__m512d);
+    /// A struct holding one register of one width, with that width's
+    /// intrinsics. One register, not an array of them: as a one-element
+    /// array the compiler kept it in memory more often (40 % slower), and as
+    /// two AVX2 registers in an array, three times slower.
+    macro_rules! register {
+        ($(#[$doc:meta])* $name:ident, $reg:ty, $width:literal, $set1:ident, $loadu:ident,
+         $storeu:ident, $add:ident, $sub:ident, $mul:ident, $fmadd:ident, $div:ident,
+         $max:ident) => {
+            $(#[$doc])*
+            #[derive(Clone, Copy)]
+            pub(crate) struct $name($reg);
 
-    // SAFETY (every method): values of this type are made and used only in
-    // code that runs after the processor was found to have AVX-512F and FMA
-    // (the solver's dispatch checks); loads and stores stay within
-    // a[..WIDTH], which the asserts hold.
-    impl Lanes for Avx512 {
-        const WIDTH: usize = 8;
-        #[inline(always)]
-        fn splat(x: f64) -> Self {
-            Avx512(unsafe { _mm512_set1_pd(x) })
-        }
-        #[inline(always)]
-        fn load(a: &[f64]) -> Self {
-            assert!(a.len() >= 8);
-            Avx512(unsafe { _mm512_loadu_pd(a.as_ptr()) })
-        }
-        #[inline(always)]
-        fn store(self, a: &mut [f64]) {
-            assert!(a.len() >= 8);
-            unsafe { _mm512_storeu_pd(a.as_mut_ptr(), self.0) }
-        }
-        #[inline(always)]
-        fn add(self, b: Self) -> Self {
-            Avx512(unsafe { _mm512_add_pd(self.0, b.0) })
-        }
-        #[inline(always)]
-        fn sub(self, b: Self) -> Self {
-            Avx512(unsafe { _mm512_sub_pd(self.0, b.0) })
-        }
-        #[inline(always)]
-        fn mul(self, b: Self) -> Self {
-            Avx512(unsafe { _mm512_mul_pd(self.0, b.0) })
-        }
-        #[inline(always)]
-        fn mul_add(self, b: Self, c: Self) -> Self {
-            Avx512(unsafe { _mm512_fmadd_pd(self.0, b.0, c.0) })
-        }
-        #[inline(always)]
-        fn recip(self) -> Self {
-            Avx512(unsafe { _mm512_div_pd(_mm512_set1_pd(1.0), self.0) })
-        }
-        #[inline(always)]
-        fn max(self, b: Self) -> Self {
-            Avx512(unsafe { _mm512_max_pd(self.0, b.0) })
-        }
+            // SAFETY (every method): values of this type are made and used
+            // only in code that runs after the processor was found to have
+            // the features (the solver's dispatch checks); loads and stores
+            // stay within a[..WIDTH], which the asserts hold.
+            impl Lanes for $name {
+                const WIDTH: usize = $width;
+                #[inline(always)]
+                fn splat(x: f64) -> Self {
+                    $name(unsafe { $set1(x) })
+                }
+                #[inline(always)]
+                fn load(a: &[f64]) -> Self {
+                    assert!(a.len() >= $width);
+                    $name(unsafe { $loadu(a.as_ptr()) })
+                }
+                #[inline(always)]
+                fn store(self, a: &mut [f64]) {
+                    assert!(a.len() >= $width);
+                    unsafe { $storeu(a.as_mut_ptr(), self.0) }
+                }
+                #[inline(always)]
+                fn add(self, b: Self) -> Self {
+                    $name(unsafe { $add(self.0, b.0) })
+                }
+                #[inline(always)]
+                fn sub(self, b: Self) -> Self {
+                    $name(unsafe { $sub(self.0, b.0) })
+                }
+                #[inline(always)]
+                fn mul(self, b: Self) -> Self {
+                    $name(unsafe { $mul(self.0, b.0) })
+                }
+                #[inline(always)]
+                fn mul_add(self, b: Self, c: Self) -> Self {
+                    $name(unsafe { $fmadd(self.0, b.0, c.0) })
+                }
+                #[inline(always)]
+                fn recip(self) -> Self {
+                    $name(unsafe { $div($set1(1.0), self.0) })
+                }
+                #[inline(always)]
+                fn max(self, b: Self) -> Self {
+                    $name(unsafe { $max(self.0, b.0) })
+                }
+            }
+        };
     }
 
-    /// One AVX2 register: four lanes (as two registers in an array, eight
-    /// lanes ran three times slower, the compiler keeping the pair in memory).
-    #[derive(Clone, Copy)]
-    pub(crate) struct Avx2(__m256d);
-
-    // SAFETY (every method): values of this type are made and used only in
-    // code that runs after the processor was found to have AVX2 and FMA
-    // (the solver's dispatch checks); loads and stores stay within
-    // a[..WIDTH], which the asserts hold.
-    impl Lanes for Avx2 {
-        const WIDTH: usize = 4;
-        #[inline(always)]
-        fn splat(x: f64) -> Self {
-            Avx2(unsafe { _mm256_set1_pd(x) })
-        }
-        #[inline(always)]
-        fn load(a: &[f64]) -> Self {
-            assert!(a.len() >= 4);
-            Avx2(unsafe { _mm256_loadu_pd(a.as_ptr()) })
-        }
-        #[inline(always)]
-        fn store(self, a: &mut [f64]) {
-            assert!(a.len() >= 4);
-            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) }
-        }
-        #[inline(always)]
-        fn add(self, b: Self) -> Self {
-            Avx2(unsafe { _mm256_add_pd(self.0, b.0) })
-        }
-        #[inline(always)]
-        fn sub(self, b: Self) -> Self {
-            Avx2(unsafe { _mm256_sub_pd(self.0, b.0) })
-        }
-        #[inline(always)]
-        fn mul(self, b: Self) -> Self {
-            Avx2(unsafe { _mm256_mul_pd(self.0, b.0) })
-        }
-        #[inline(always)]
-        fn mul_add(self, b: Self, c: Self) -> Self {
-            Avx2(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
-        }
-        #[inline(always)]
-        fn recip(self) -> Self {
-            Avx2(unsafe { _mm256_div_pd(_mm256_set1_pd(1.0), self.0) })
-        }
-        #[inline(always)]
-        fn max(self, b: Self) -> Self {
-            Avx2(unsafe { _mm256_max_pd(self.0, b.0) })
-        }
-    }
+    register!(
+        /// One AVX-512 register: eight lanes (AVX-512F and FMA).
+        Avx512, __m512d, 8, _mm512_set1_pd, _mm512_loadu_pd, _mm512_storeu_pd,
+        _mm512_add_pd, _mm512_sub_pd, _mm512_mul_pd, _mm512_fmadd_pd, _mm512_div_pd,
+        _mm512_max_pd
+    );
+    register!(
+        /// One AVX2 register: four lanes (AVX2 and FMA).
+        Avx2, __m256d, 4, _mm256_set1_pd, _mm256_loadu_pd, _mm256_storeu_pd,
+        _mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd, _mm256_fmadd_pd, _mm256_div_pd,
+        _mm256_max_pd
+    );
 }
