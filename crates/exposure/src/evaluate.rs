@@ -3,7 +3,7 @@
 
 use crate::context::Context;
 use crate::error::ExposureError;
-use crate::metrics::{Metrics, Summary};
+use crate::metrics::{Metrics, Summary, larger};
 use crate::record::Source;
 use crate::spectrum::{Band, Spectrum};
 use crate::weighting::{Weighting, WeightingFilter};
@@ -227,17 +227,15 @@ impl Plain {
         for c in &mut chunks {
             for l in 0..8 {
                 s[l] += c[l] * c[l];
-                let a = c[l].abs();
-                p[l] = if a > p[l] { a } else { p[l] };
+                p[l] = larger(p[l], c[l].abs());
             }
         }
         for &v in chunks.remainder() {
             s[0] += v * v;
-            let a = v.abs();
-            p[0] = if a > p[0] { a } else { p[0] };
+            p[0] = larger(p[0], v.abs());
         }
         self.sum2 += s.iter().sum::<f64>();
-        self.peak = p.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
+        self.peak = p.iter().fold(0.0f64, |m, &v| larger(m, v));
         self.n += x.len() as u64;
     }
 }

@@ -308,7 +308,7 @@ impl Metrics {
 /// The larger of two finite values. Not f64::max, whose NaN rule costs
 /// three instructions where this is one (the samples are finite).
 #[inline(always)]
-fn larger(a: f64, b: f64) -> f64 {
+pub(crate) fn larger(a: f64, b: f64) -> f64 {
     if b > a { b } else { a }
 }
 

@@ -172,6 +172,19 @@ impl Map {
     }
 }
 
+/// A horizontal grid line at each of `ym`'s ticks across `area`.
+fn grid_rows(s: &mut String, ym: &Map, area: Rect) {
+    for t in ym.ticks() {
+        let py = ym.at(t);
+        let _ = write!(
+            s,
+            r#"<line x1="{:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}"/>"#,
+            area.x,
+            area.x + area.w
+        );
+    }
+}
+
 fn axes(s: &mut String, area: Rect, xm: &Map, ym: &Map, x: &Axis, y: &Axis) {
     let _ = write!(s, r##"<g stroke="#e3e3e3" stroke-width="1">"##);
     for t in xm.ticks() {
@@ -183,15 +196,7 @@ fn axes(s: &mut String, area: Rect, xm: &Map, ym: &Map, x: &Axis, y: &Axis) {
             area.y + area.h
         );
     }
-    for t in ym.ticks() {
-        let py = ym.at(t);
-        let _ = write!(
-            s,
-            r#"<line x1="{:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}"/>"#,
-            area.x,
-            area.x + area.w
-        );
-    }
+    grid_rows(s, ym, area);
     s.push_str("</g>");
     let _ = write!(
         s,
@@ -459,15 +464,7 @@ fn bars(s: &mut String, p: &Bars, cell: Rect) {
     let (lo, hi) = range(&axis, p.values.iter().copied().chain([0.0]));
     let ym = Map::new(&axis, (lo, hi), area.y + area.h, area.y);
     let _ = write!(s, r##"<g stroke="#e3e3e3">"##);
-    for t in ym.ticks() {
-        let py = ym.at(t);
-        let _ = write!(
-            s,
-            r#"<line x1="{:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}"/>"#,
-            area.x,
-            area.x + area.w
-        );
-    }
+    grid_rows(s, &ym, area);
     s.push_str("</g>");
     for t in ym.ticks() {
         let _ = write!(

@@ -74,10 +74,16 @@ fn block_ranges(n: usize, m: usize) -> [(usize, usize); 9] {
 }
 
 impl Affine {
-    /// Measures each part from the model and checks the prediction at the
+    /// Measures each part from the model about `base` (its system and
+    /// parameter values at factor 1) and checks the prediction at the
     /// factors of `checks` (the sweep's first variants); `None` when the
     /// model is not affine in them or does not assemble.
-    pub fn new(model: &Model, vary: &[Vary], checks: &[Vec<f64>]) -> Option<Affine> {
+    pub fn new(
+        model: &Model,
+        base: (&System, &ParameterValues),
+        vary: &[Vary],
+        checks: &[Vec<f64>],
+    ) -> Option<Affine> {
         let np = model.parameters.len();
         let assemble = |factors: &[(usize, f64)]| -> Option<(System, ParameterValues)> {
             let mut scale = vec![1.0; np];
@@ -88,8 +94,8 @@ impl Affine {
             let sys = model.assemble_with(&values).ok()?;
             Some((sys, values))
         };
-        let (sys0, values0) = assemble(&[])?;
-        let base = flatten(&sys0);
+        let (sys0, values0) = base;
+        let base = flatten(sys0);
         let (n, m) = (sys0.n(), sys0.m());
         let mut parts = Vec::with_capacity(vary.len());
         for v in vary {

@@ -139,10 +139,12 @@ impl<'a> Sweep<'a> {
                 });
             }
         }
-        let base = model.assemble().map_err(|source| SweepError::Model {
+        let base_error = |source| SweepError::Model {
             index: 0,
             source: Box::new(source),
-        })?;
+        };
+        let values = model.parameter_values().map_err(base_error)?;
+        let base = model.assemble_with(&values).map_err(base_error)?;
         let (excitation, _) =
             excitation_vector(&base, &single_or_all(&base.inputs)).map_err(setup)?;
         let checks: Vec<Vec<f64>> = (0..CHECKS).map(|i| factors(vary, seed, i)).collect();
@@ -156,7 +158,7 @@ impl<'a> Sweep<'a> {
                 .map(|f| 2.0 * std::f64::consts::PI * f)
                 .collect(),
             excitation,
-            fast: affine::Affine::new(model, vary, &checks),
+            fast: affine::Affine::new(model, (&base, &values), vary, &checks),
         })
     }
 

@@ -68,21 +68,33 @@ impl Cascade {
     /// without, `mul_add` is a slow library call).
     #[inline(always)]
     pub fn step<const FMA: bool>(&self, state: &mut [[f64; 4]; MAX_SECTIONS], x: f64) -> f64 {
-        #[inline(always)]
-        fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
-            if FMA { a.mul_add(b, c) } else { a * b + c }
-        }
         let mut v = x * self.gain;
         for (sec, s) in self.sections.iter().zip(state.iter_mut()) {
             let [v1, v2, y1, y2] = *s;
-            // The terms off the y_{n−1} chain first, v_n (from the section
-            // before) last but one, y_{n−1} last.
-            let partial = madd::<FMA>(sec.b[2], v2, madd::<FMA>(-sec.a[1], y2, sec.b[1] * v1));
-            let y = madd::<FMA>(-sec.a[0], y1, madd::<FMA>(sec.b[0], v, partial));
+            let y = sec.output::<FMA>(v, [v1, v2], [y1, y2]);
             *s = [v, v1, y, y1];
             v = y;
         }
         v
+    }
+}
+
+/// a·b + c, fused with `FMA` (only where the processor has it: without,
+/// `mul_add` is a slow library call).
+#[inline(always)]
+fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
+impl Biquad {
+    /// The section's output for input `v`, past inputs `past_v` and past
+    /// outputs `past_y` (newest first). The terms off the y_{n−1} chain
+    /// first, v_n (from the section before) last but one, y_{n−1} last.
+    #[inline(always)]
+    fn output<const FMA: bool>(&self, v: f64, past_v: [f64; 2], past_y: [f64; 2]) -> f64 {
+        let ([v1, v2], [y1, y2]) = (past_v, past_y);
+        let partial = madd::<FMA>(self.b[2], v2, madd::<FMA>(-self.a[1], y2, self.b[1] * v1));
+        madd::<FMA>(-self.a[0], y1, madd::<FMA>(self.b[0], v, partial))
     }
 }
 
@@ -93,10 +105,6 @@ impl Cascade {
     /// ten values carry the cascade, not sixteen, and they stay in registers.
     #[inline(always)]
     pub fn run<const FMA: bool>(&self, state: &mut [[f64; 4]; MAX_SECTIONS], io: &mut [f64]) {
-        #[inline(always)]
-        fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
-            if FMA { a.mul_add(b, c) } else { a * b + c }
-        }
         let mut u = [state[0][0], state[0][1]];
         let mut y = [[0.0; 2]; MAX_SECTIONS];
         for (y, s) in y.iter_mut().zip(state.iter()) {
@@ -107,8 +115,7 @@ impl Cascade {
             let (mut input, [mut p1, mut p2]) = (v, u);
             for (sec, ys) in self.sections.iter().zip(y.iter_mut()) {
                 let [y1, y2] = *ys;
-                let partial = madd::<FMA>(sec.b[2], p2, madd::<FMA>(-sec.a[1], y2, sec.b[1] * p1));
-                let out = madd::<FMA>(-sec.a[0], y1, madd::<FMA>(sec.b[0], input, partial));
+                let out = sec.output::<FMA>(input, [p1, p2], [y1, y2]);
                 (p1, p2) = (y1, y2);
                 *ys = [out, y1];
                 input = out;

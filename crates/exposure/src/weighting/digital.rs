@@ -30,6 +30,14 @@ use crate::error::ExposureError;
 /// Equaliser taps e0, e1, e2 (symmetric: e−1 = e1, e−2 = e2).
 const EQ: [f64; 3] = [1.0 + 21.0 / 90.0, -23.0 / 180.0, 1.0 / 90.0];
 
+/// The equaliser's output for the five inputs `z` around it, oldest first
+/// (the output belongs to z[2]). A plain function, so that it inlines where
+/// the cascade runs with target features.
+#[inline(always)]
+fn equalised(z: [f64; 5]) -> f64 {
+    EQ[0] * z[2] + EQ[1] * (z[1] + z[3]) + EQ[2] * (z[0] + z[4])
+}
+
 /// How the ramp-invariant filter is computed.
 #[derive(Debug, Clone)]
 enum Form {
@@ -199,7 +207,7 @@ impl WeightingFilter {
         for _ in 0..pending {
             let [h0, h1, h2, h3] = self.hist;
             self.hist = [h1, h2, h3, last];
-            let v = EQ[0] * h2 + EQ[1] * (h1 + h3) + EQ[2] * (h0 + last);
+            let v = equalised([h0, h1, h2, h3, last]);
             out.push(match &mut self.form {
                 Form::Cascade(c, state) => c.step::<false>(state, v),
                 Form::StateSpace(ss) => ss.step(v),
@@ -260,10 +268,10 @@ fn run_cascade(
         let z = |j: usize| if j < 4 { before[j] } else { x[j - 4] };
         let head = x.len().min(4);
         for (i, vi) in v[..head].iter_mut().enumerate() {
-            *vi = EQ[0] * z(i + 2) + EQ[1] * (z(i + 1) + z(i + 3)) + EQ[2] * (z(i) + z(i + 4));
+            *vi = equalised([z(i), z(i + 1), z(i + 2), z(i + 3), z(i + 4)]);
         }
         for (vi, w) in v[head..].iter_mut().zip(x.windows(5)) {
-            *vi = EQ[0] * w[2] + EQ[1] * (w[1] + w[3]) + EQ[2] * (w[0] + w[4]);
+            *vi = equalised([w[0], w[1], w[2], w[3], w[4]]);
         }
         let mut st = *state;
         c.run::<FMA>(&mut st, v);
@@ -316,7 +324,7 @@ fn equalise(
         h = [h[1], h[2], h[3], x];
     }
     out.extend(input[skip..].iter().map(|&x| {
-        let v = EQ[0] * h[2] + EQ[1] * (h[1] + h[3]) + EQ[2] * (h[0] + x);
+        let v = equalised([h[0], h[1], h[2], h[3], x]);
         h = [h[1], h[2], h[3], x];
         step(v)
     }));
