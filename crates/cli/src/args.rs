@@ -144,6 +144,11 @@ pub struct SimulateArgs {
     /// What the --input records hold.
     #[arg(long, value_enum, default_value_t = KindArg::Acceleration)]
     pub kind: KindArg,
+    /// The initial state: `consistent` moves every coordinate with the
+    /// inputs' first samples and slopes (each element at its static
+    /// deflection); `rest` starts every coordinate at rest.
+    #[arg(long, value_enum, default_value_t = StartArg::Consistent)]
+    pub start: StartArg,
     /// Length of a synthetic input (seconds, or with a unit: 40s, 10min); for
     /// records, simulate only this much of them.
     #[arg(long, value_name = "DURATION")]
@@ -345,6 +350,14 @@ pub enum KindArg {
     Velocity,
     /// m.
     Displacement,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StartArg {
+    /// Every coordinate moving with the inputs at t = 0.
+    Consistent,
+    /// Every coordinate at rest at t = 0.
+    Rest,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

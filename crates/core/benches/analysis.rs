@@ -102,7 +102,7 @@ fn simulation(c: &mut Criterion) {
         let mut sim = sim.clone();
         let mut out = Vec::with_capacity(n * sim.channels().len());
         for chunk in a.chunks(16384) {
-            sim.process(&[chunk], &mut out);
+            sim.process(&[chunk], &mut out).unwrap();
         }
         sim.finish(&mut out);
         out.len()
@@ -115,7 +115,7 @@ fn simulation(c: &mut Criterion) {
             let mut sim = Simulator::new(&sys, fs, ChannelChoice::default()).unwrap();
             let mut out = Vec::with_capacity(n * sim.channels().len());
             for chunk in a.chunks(16384) {
-                sim.process(&[chunk], &mut out);
+                sim.process(&[chunk], &mut out).unwrap();
             }
             sim.finish(&mut out);
             out.len()

@@ -135,7 +135,7 @@ fn main() {
                     out.clear();
                 };
                 for c in input.chunks(1 << 16) {
-                    sim.process(&[c], &mut out);
+                    sim.process(&[c], &mut out).unwrap();
                     take(&mut out);
                 }
                 sim.finish(&mut out);

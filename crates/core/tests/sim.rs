@@ -33,7 +33,7 @@ fn run_sine(sys: &System, fs: f64, f: f64, amp: f64, secs: f64) -> (Vec<String>,
     let a: Vec<f64> = (0..n).map(|k| amp * (w * k as f64 / fs).sin()).collect();
     let mut out = Vec::new();
     for chunk in a.chunks(4096) {
-        sim.process(&[chunk], &mut out);
+        sim.process(&[chunk], &mut out).unwrap();
     }
     sim.finish(&mut out);
     let p = sim.channels().len();
@@ -163,7 +163,7 @@ fn single_degree_of_freedom_and_constant_acceleration_offset() {
     let mut sim = Simulator::new(&sys, fs, ChannelChoice::default()).unwrap();
     let a = vec![0.5; 20 * 500];
     let mut out = Vec::new();
-    sim.process(&[&a], &mut out);
+    sim.process(&[&a], &mut out).unwrap();
     sim.finish(&mut out);
     let p = sim.channels().len();
     let last = &out[out.len() - p..];
@@ -251,9 +251,9 @@ fn modal_form_matches_the_dense_update() {
         let mut inputs: Vec<&[f64]> = vec![&zero; sys.m()];
         inputs[0] = &input;
         let (mut a, mut b) = (Vec::new(), Vec::new());
-        fast.process(&inputs, &mut a);
+        fast.process(&inputs, &mut a).unwrap();
         fast.finish(&mut a);
-        slow.process(&inputs, &mut b);
+        slow.process(&inputs, &mut b).unwrap();
         slow.finish(&mut b);
         assert_eq!(a.len(), b.len());
         let p_ch = fast.channels().len();
@@ -324,7 +324,7 @@ fn blocks_and_two_inputs() {
         let mut k = 0;
         for &c in cuts.iter().cycle() {
             let e = (k + c).min(n);
-            sim.process(&[&a[k..e], &b[k..e]], &mut out);
+            sim.process(&[&a[k..e], &b[k..e]], &mut out).unwrap();
             k = e;
             if k == n {
                 break;

@@ -3,16 +3,16 @@
 use std::io::Write;
 
 use anyhow::{Context as _, Result, anyhow, bail};
-use bodyvib_core::sim::convert::{InputKind, ToAcceleration};
+use bodyvib_core::sim::convert::{InputKind, MotionBlock, ToMotion};
 use bodyvib_core::sim::signal::{Generator, Kind, Psd};
-use bodyvib_core::sim::{ChannelChoice, Simulator};
+use bodyvib_core::sim::{ChannelChoice, Options, Simulator, Start};
 use bodyvib_exposure::metrics::{Metrics, Summary};
 use bodyvib_exposure::record::{ReadOptions, Source, open, parse_duration};
 use bodyvib_exposure::{Weighting, WeightingFilter};
 use serde_json::json;
 
 use super::{in_model, load};
-use crate::args::{KindArg, ShowFormat, SimulateArgs};
+use crate::args::{KindArg, ShowFormat, SimulateArgs, StartArg};
 use crate::output::{Streamed, emit};
 use crate::progress::Progress;
 use crate::table::{Table, num};
@@ -29,8 +29,71 @@ enum Drive {
         source: Box<dyn Source>,
         column: usize,
         label: String,
-        convert: ToAcceleration,
+        /// Velocity and displacement records: their whole motion.
+        convert: Option<ToMotion>,
     },
+}
+
+impl Drive {
+    /// True when the input's whole motion is given (not integrated).
+    fn gives_motion(&self) -> bool {
+        matches!(
+            self,
+            Drive::Record {
+                convert: Some(_),
+                ..
+            }
+        )
+    }
+}
+
+/// One input's samples for a block: accelerations, or the whole motion.
+#[derive(Default)]
+struct InputBuf {
+    acc: Vec<f64>,
+    motion: Option<MotionBlock>,
+}
+
+impl InputBuf {
+    fn len(&self) -> usize {
+        self.motion
+            .as_ref()
+            .map_or(self.acc.len(), MotionBlock::len)
+    }
+
+    fn acceleration(&self) -> &[f64] {
+        self.motion.as_ref().map_or(&self.acc, |m| &m.acceleration)
+    }
+
+    fn clear(&mut self) {
+        self.acc.clear();
+        if let Some(m) = &mut self.motion {
+            m.clear();
+        }
+    }
+
+    /// Cut to, or padded with rest to, `n` samples.
+    fn fit(&mut self, n: usize) {
+        self.acc.resize(n, 0.0);
+        if let Some(m) = &mut self.motion {
+            let last = |v: &Vec<f64>| v.last().copied().unwrap_or(0.0);
+            let (d, v) = (last(&m.displacement), last(&m.velocity));
+            m.displacement.resize(n, d);
+            m.velocity.resize(n, v);
+            m.acceleration.resize(n, 0.0);
+        }
+    }
+
+    fn drive(&self) -> bodyvib_core::sim::Drive<'_> {
+        match &self.motion {
+            Some(m) => bodyvib_core::sim::Drive::Motion {
+                displacement: &m.displacement,
+                velocity: &m.velocity,
+                acceleration: &m.acceleration,
+            },
+            None => bodyvib_core::sim::Drive::Acceleration(&self.acc),
+        }
+    }
 }
 
 /// What an evaluation watches.
@@ -157,7 +220,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             KindArg::Displacement => InputKind::Displacement,
         };
         drives[j] = Drive::Record {
-            convert: ToAcceleration::new(kind, fs),
+            convert: (kind != InputKind::Acceleration).then(|| ToMotion::new(kind, fs)),
             source,
             column: col,
             label: path.to_string(),
@@ -187,7 +250,16 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let choice = ChannelChoice {
         coordinates: args.coordinates,
     };
-    let mut sim = Simulator::new(&sys, fs, choice).map_err(|e| anyhow!("{}: {e}", args.model))?;
+    let options = Options {
+        channels: choice,
+        given_motion: drives.iter().map(Drive::gives_motion).collect(),
+        start: match args.start {
+            StartArg::Consistent => Start::Consistent,
+            StartArg::Rest => Start::Rest,
+        },
+    };
+    let mut sim =
+        Simulator::with_options(&sys, fs, &options).map_err(|e| anyhow!("{}: {e}", args.model))?;
     for (j, d) in drives.iter().enumerate() {
         if let Drive::Sine { hz, amplitude } = d {
             sim.start_sine(j, *hz, *amplitude);
@@ -243,7 +315,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
     }
     let mut progress = Progress::new(&args.model);
-    let mut inputs: Vec<Vec<f64>> = vec![Vec::new(); sys.m()];
+    let mut inputs: Vec<InputBuf> = drives
+        .iter()
+        .map(|d| InputBuf {
+            acc: Vec::new(),
+            motion: d.gives_motion().then(MotionBlock::default),
+        })
+        .collect();
     let mut scratch: Vec<Vec<f64>> = Vec::new();
     let mut sink = Sink {
         p,
@@ -269,8 +347,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         let mut got: Option<usize> = None;
         let mut raw: Option<usize> = None;
         for (j, d) in drives.iter_mut().enumerate() {
-            let block = &mut inputs[j];
-            block.clear();
+            let buf = &mut inputs[j];
+            buf.clear();
+            let block = &mut buf.acc;
             match d {
                 Drive::Still => {}
                 Drive::Signal(g) => {
@@ -301,12 +380,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
                         bail!("{label}: the input records have different lengths");
                     }
                     raw = Some(n);
-                    convert.process(&scratch[*column][..n], block);
-                    if done == 0 {
-                        let (d0, v0) = convert.initial_motion();
-                        sim.set_input_motion(j, d0, v0, [0.0, 0.0]);
+                    let x = &scratch[*column][..n];
+                    match (convert, &mut buf.motion) {
+                        (Some(c), Some(m)) => c.process(x, m),
+                        _ => buf.acc.extend_from_slice(x),
                     }
-                    got = Some(got.map_or(block.len(), |g: usize| g.min(block.len())));
+                    let len = buf.len();
+                    got = Some(got.map_or(len, |g: usize| g.min(len)));
                 }
             }
         }
@@ -315,11 +395,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         if read == 0 {
             break;
         }
-        for block in &mut inputs {
-            if block.is_empty() {
-                block.resize(n, 0.0);
-            }
-            block.truncate(n);
+        for buf in &mut inputs {
+            buf.fit(n);
         }
         sink.run(&mut sim, &inputs)?;
         done += read as u64;
@@ -327,18 +404,26 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     }
     // Records converted from velocity or displacement hold their last
     // samples until the end.
-    let mut tail: Vec<Vec<f64>> = vec![Vec::new(); sys.m()];
+    for buf in &mut inputs {
+        buf.clear();
+    }
     for (j, d) in drives.iter_mut().enumerate() {
-        if let Drive::Record { convert, .. } = d {
-            convert.finish(&mut tail[j]);
+        if let (
+            Drive::Record {
+                convert: Some(c), ..
+            },
+            Some(m),
+        ) = (d, &mut inputs[j].motion)
+        {
+            c.finish(m);
         }
     }
-    let n_tail = tail.iter().map(Vec::len).max().unwrap_or(0);
+    let n_tail = inputs.iter().map(InputBuf::len).max().unwrap_or(0);
     if n_tail > 0 {
-        for t in &mut tail {
-            t.resize(n_tail, 0.0);
+        for buf in &mut inputs {
+            buf.fit(n_tail);
         }
-        sink.run(&mut sim, &tail)?;
+        sink.run(&mut sim, &inputs)?;
     }
     let period = 1.0 / sim.lowest_mode_hz();
     if (done as f64) < 3.0 || (done as f64 / fs) < period {
@@ -565,12 +650,13 @@ struct Sink {
 }
 
 impl Sink {
-    /// Feeds one block of input accelerations through `sim` and takes the rows.
-    fn run(&mut self, sim: &mut Simulator, inputs: &[Vec<f64>]) -> Result<()> {
-        let refs: Vec<&[f64]> = inputs.iter().map(|v| v.as_slice()).collect();
+    /// Feeds one block of every input through `sim` and takes the rows.
+    fn run(&mut self, sim: &mut Simulator, inputs: &[InputBuf]) -> Result<()> {
+        let drives: Vec<_> = inputs.iter().map(InputBuf::drive).collect();
         let mut rows = std::mem::take(&mut self.rows);
         rows.clear();
-        sim.process(&refs, &mut rows);
+        sim.process_motion(&drives, &mut rows)
+            .map_err(|e| anyhow!("{e}"))?;
         let r = self.take(&rows, inputs);
         self.rows = rows;
         r
@@ -586,7 +672,7 @@ impl Sink {
         r
     }
 
-    fn take(&mut self, rows: &[f64], inputs: &[Vec<f64>]) -> Result<()> {
+    fn take(&mut self, rows: &[f64], inputs: &[InputBuf]) -> Result<()> {
         let (p, fs, first_sample) = (self.p, self.fs, self.emitted);
         let (plain, evals, weighted, file, line) = (
             &mut self.plain,
@@ -605,7 +691,7 @@ impl Sink {
             let series: Vec<f64> = match e.signal {
                 // An input's samples as they arrive (none at the end).
                 Signal::Input(j) => match inputs.get(j) {
-                    Some(x) => x.clone(),
+                    Some(x) => x.acceleration().to_vec(),
                     None => continue,
                 },
                 Signal::Channel(k) => rows.iter().skip(k).step_by(p).copied().collect(),

@@ -10,10 +10,19 @@
 //! e1 = −23/180, e2 = 1/90; see `docs/exposure.md`) cancels this to O(θ⁶),
 //! with two samples of look-ahead and output aligned with the input.
 //!
-//! The model starts at rest relative to its inputs (w = ẇ = 0); the inputs'
-//! displacement and velocity start at zero unless set with
-//! [`Simulator::set_input_motion`] (a steady sine starts with the velocity
-//! that makes it drift-free).
+//! An input is driven by its acceleration alone (its displacement and
+//! velocity then integrated, from zero or from [`Simulator::set_input_motion`])
+//! or by its whole motion (displacement, velocity and acceleration at every
+//! sample: a displacement or velocity record through [`convert::ToMotion`],
+//! a road profile): then the absolute displacements and velocities use the
+//! given motion as it is and cannot drift (see [`model`]).
+//!
+//! The first row is the initial state itself, at t = 0. [`Start::Consistent`]
+//! (the default) starts every coordinate moving with its inputs (w = ẇ = 0:
+//! each element at its static deflection) with the inputs continued
+//! smoothly before their first sample; [`Start::Rest`] starts every
+//! coordinate at rest (q = q̇ = 0, so w = −R u₀, ẇ = −R u̇₀ for a given
+//! motion), with an acceleration record taken as zero before it starts.
 
 pub mod convert;
 mod kernel;
@@ -26,6 +35,54 @@ pub mod signal;
 use nalgebra::DMatrix;
 
 pub use model::{Channel, ChannelChoice};
+
+/// How the model starts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Start {
+    /// Every coordinate moving with the inputs' first samples and slopes:
+    /// each element at its static deflection (w = ẇ = 0).
+    #[default]
+    Consistent,
+    /// Every coordinate at rest (q = q̇ = 0), whatever the inputs do at t = 0.
+    Rest,
+}
+
+/// What a simulator is built for.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Options {
+    /// Which channels to report.
+    pub channels: ChannelChoice,
+    /// Per input: true when its displacement and velocity are given with its
+    /// acceleration ([`Drive::Motion`]); missing entries are false.
+    pub given_motion: Vec<bool>,
+    /// The initial state.
+    pub start: Start,
+}
+
+/// One input's samples for one block.
+#[derive(Debug, Clone, Copy)]
+pub enum Drive<'a> {
+    /// Accelerations (m/s², rad/s²); the motion is integrated from them.
+    Acceleration(&'a [f64]),
+    /// The whole motion, sample by sample (m, m/s, m/s²; or rad, rad/s, rad/s²).
+    Motion {
+        /// Displacement.
+        displacement: &'a [f64],
+        /// Velocity.
+        velocity: &'a [f64],
+        /// Acceleration.
+        acceleration: &'a [f64],
+    },
+}
+
+impl Drive<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Drive::Acceleration(a) => a.len(),
+            Drive::Motion { acceleration, .. } => acceleration.len(),
+        }
+    }
+}
 
 use crate::error::AnalysisError;
 use crate::modal::{DampedMode, ModeKind, damped_modes, undamped_modes};
@@ -63,14 +120,61 @@ pub enum SimError {
     /// The analysis behind the set-up failed.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+    /// Not one block per input.
+    #[error("{got} input blocks given for a model with {expected} inputs")]
+    InputCount {
+        /// The model's inputs.
+        expected: usize,
+        /// Blocks given.
+        got: usize,
+    },
+    /// Blocks (or the parts of one input's motion) of unequal length.
+    #[error("input blocks of unequal length ({first} and {other} samples)")]
+    UnequalLengths {
+        /// The first block's length.
+        first: usize,
+        /// A different length.
+        other: usize,
+    },
+    /// An input given as accelerations where the simulator was built for its
+    /// whole motion, or the other way round.
+    #[error("input {input} is given as {given} but the simulation was set up for {expected}")]
+    DriveMismatch {
+        /// The input's index.
+        input: usize,
+        /// What was given.
+        given: &'static str,
+        /// What the simulator expects.
+        expected: &'static str,
+    },
 }
 
 /// A streaming simulator.
 #[derive(Debug, Clone)]
 pub struct Simulator {
     fs: f64,
+    /// Driving columns: the model inputs' accelerations, then (v, u) of each
+    /// input whose motion is given.
     m: usize,
-    size: usize,
+    /// The model's inputs.
+    inputs: usize,
+    /// The inputs whose motion is given, in column order.
+    given: Vec<usize>,
+    /// Feedthrough of the given motion (p × 2g, by rows: u_g, v_g).
+    f: Vec<f64>,
+    /// The given motion (u_g, v_g) of the pending samples.
+    fbuf: Vec<f64>,
+    /// Rest start: storage-slot state per unit (u_g, v_g), by columns.
+    rest: Vec<f64>,
+    /// Storage slots of each input's integrators (u, v), if it has them.
+    integrators: Vec<Option<(usize, usize)>>,
+    start: Start,
+    /// Look-back of a driving column set by [`Simulator::set_input_motion`].
+    lookback_set: Vec<bool>,
+    /// The look-back and initial state are in place.
+    begun: bool,
+    /// No row emitted yet: the first is the initial state, not a step.
+    fresh: bool,
     p: usize,
     /// Φ (size×size) and [Γ0 − Γ1 | Γ1] (size×2m) stored by columns; C and
     /// D as [`kernel::Rows`] describes.
@@ -90,8 +194,6 @@ pub struct Simulator {
     /// Storage slots (a multiple of four), and p rounded up to four.
     size_padded: usize,
     p_padded: usize,
-    /// Storage slot of each state of the continuous form.
-    pos: Vec<usize>,
     /// Last equalised input, and the last four raw input samples (oldest first).
     a_prev: Vec<f64>,
     hist: Vec<[f64; 4]>,
@@ -156,21 +258,59 @@ fn split_layout(rows: &[(usize, f64, f64)]) -> (usize, Vec<Option<usize>>, Vec<f
 }
 
 impl Simulator {
-    /// Prepares the simulation of `sys` at `fs_hz`.
+    /// Prepares the simulation of `sys` at `fs_hz`, every input driven by
+    /// its acceleration, from the consistent start.
+    ///
+    /// # Errors
+    /// [`SimError`] for a model without inputs, a bad or too low sampling
+    /// rate, or an unstable model.
     pub fn new(sys: &System, fs_hz: f64, choice: ChannelChoice) -> Result<Self, SimError> {
-        Self::build(sys, fs_hz, choice, true)
+        let options = Options {
+            channels: choice,
+            ..Options::default()
+        };
+        Self::build(sys, fs_hz, &options, true)
+    }
+
+    /// Prepares the simulation of `sys` at `fs_hz` with `options` (inputs
+    /// whose whole motion is given, the start).
+    ///
+    /// # Errors
+    /// As [`Simulator::new`].
+    pub fn with_options(sys: &System, fs_hz: f64, options: &Options) -> Result<Self, SimError> {
+        Self::build(sys, fs_hz, options, true)
     }
 
     /// As [`Simulator::new`], always with the dense state update (the
     /// reference the modal form is checked against).
+    ///
+    /// # Errors
+    /// As [`Simulator::new`].
     pub fn new_dense(sys: &System, fs_hz: f64, choice: ChannelChoice) -> Result<Self, SimError> {
-        Self::build(sys, fs_hz, choice, false)
+        let options = Options {
+            channels: choice,
+            ..Options::default()
+        };
+        Self::build(sys, fs_hz, &options, false)
     }
 
+    /// As [`Simulator::with_options`], always with the dense state update.
+    ///
+    /// # Errors
+    /// As [`Simulator::new`].
+    pub fn with_options_dense(
+        sys: &System,
+        fs_hz: f64,
+        options: &Options,
+    ) -> Result<Self, SimError> {
+        Self::build(sys, fs_hz, options, false)
+    }
+
+    #[allow(clippy::too_many_lines)]
     fn build(
         sys: &System,
         fs_hz: f64,
-        choice: ChannelChoice,
+        options: &Options,
         allow_modal: bool,
     ) -> Result<Self, SimError> {
         if sys.m() == 0 {
@@ -207,8 +347,10 @@ impl Simulator {
                 return Err(SimError::Unstable(growth));
             }
         }
-        let cont = model::continuous(sys, choice)?;
-        let (size, m, p) = (cont.a.nrows(), sys.m(), cont.channels.len());
+        let cont = model::continuous_with(sys, options.channels, &options.given_motion)?;
+        let (size, m, p) = (cont.a.nrows(), cont.b.ncols(), cont.channels.len());
+        let mi = cont.integrated.len();
+        let n2 = size - 2 * mi;
         let t = 1.0 / fs_hz;
         let mut aug = DMatrix::<f64>::zeros(size + 2 * m, size + 2 * m);
         aug.view_mut((0, 0), (size, size)).copy_from(&(&cont.a * t));
@@ -219,9 +361,11 @@ impl Simulator {
         let mut e = aug.exp();
         let mut c_mat = cont.c.clone();
         let mut rows = Vec::new();
-        if cont.drift_free && allow_modal {
+        let mut rest = cont.rest.clone();
+        if cont.decoupled && allow_modal {
             let phi = e.view((0, 0), (size, size)).into_owned();
-            if let Some(basis) = modal_form::modal_basis(sys, &phi) {
+            if let Some(basis) = modal_form::modal_basis(sys, &phi, mi) {
+                rest = &basis.t_inv * &rest;
                 // z = T⁻¹x: Φ → T⁻¹ΦT, Γ → T⁻¹Γ, C → CT.
                 let gam = &basis.t_inv * e.view((0, size), (size, 2 * m));
                 e.view_mut((0, 0), (size, size)).copy_from(&basis.phi);
@@ -251,10 +395,24 @@ impl Simulator {
                 pos[i] = slot;
             }
         }
+        let g2 = 2 * cont.given.len();
+        let mut integrators = vec![None; sys.m()];
+        for (i, &j) in cont.integrated.iter().enumerate() {
+            integrators[j] = Some((pos[n2 + i], pos[n2 + mi + i]));
+        }
         Ok(Simulator {
             fs: fs_hz,
             m,
-            size,
+            inputs: sys.m(),
+            f: flat(p, g2, &|r, c| cont.f[(r, c)]),
+            fbuf: vec![0.0; CHUNK * g2],
+            rest: flat(g2, sp, &|c, slot| order[slot].map_or(0.0, |i| rest[(i, c)])),
+            given: cont.given.clone(),
+            integrators,
+            start: options.start,
+            lookback_set: vec![false; m],
+            begun: false,
+            fresh: true,
             p,
             // Column-major and padded to whole blocks of four rows, so that
             // each step accumulates four rows at a time in registers,
@@ -284,7 +442,6 @@ impl Simulator {
             d8: flat(m, p8, &|j, r| if r < p { cont.d[(r, j)] } else { 0.0 }),
             p_padded: pp,
             size_padded: sp,
-            pos,
             channels: cont.channels,
             drift_free: cont.drift_free,
             highest_mode_hz: highest,
@@ -337,11 +494,13 @@ impl Simulator {
         self.fs
     }
 
-    /// Sets the motion of input `j` one sample before the record starts
-    /// (t = −T): its displacement (m), velocity (m/s), and the accelerations
-    /// at t = −2T and −T (m/s²) that the equaliser looks back on. A signal
-    /// known before its start (a steady sine) then starts without the
-    /// start-up offset that a jump from rest leaves in the integrated motion.
+    /// Sets the motion of input `j` (driven by its acceleration) at the first
+    /// sample, t = 0: its displacement (m), velocity (m/s), and the
+    /// accelerations at t = −2T and −T (m/s²) that the equaliser looks back
+    /// on. A signal known before its start (a steady sine) then starts
+    /// without the offset that a jump from rest leaves in the integrated
+    /// motion. Ignored once samples have been fed, and for an input whose
+    /// motion is given.
     pub fn set_input_motion(
         &mut self,
         j: usize,
@@ -349,12 +508,14 @@ impl Simulator {
         velocity: f64,
         before: [f64; 2],
     ) {
-        let n2 = self.size - 2 * self.m;
-        if j < self.m && self.count == 0 {
-            self.state[self.pos[n2 + j]] = displacement;
-            self.state[self.pos[n2 + self.m + j]] = velocity;
+        if self.count != 0 || !self.fresh {
+            return;
+        }
+        if let Some(Some((u, v))) = self.integrators.get(j).copied() {
+            self.state[u] = displacement;
+            self.state[v] = velocity;
             self.hist[j] = [0.0, 0.0, before[0], before[1]];
-            self.a_prev[j] = before[1];
+            self.lookback_set[j] = true;
         }
     }
 
@@ -375,24 +536,101 @@ impl Simulator {
         let (r1, r2) = (t * big_v + t * t * a / 6.0 * s, t * t * a / 6.0 * (2.0 + c));
         let det = (c - 1.0) * (c - 1.0) + s * s;
         let p = ((c - 1.0) * r1 - s * r2) / det;
-        let q = (s * r1 + (c - 1.0) * r2) / det;
         let at = |k: f64| amplitude * (th * k).sin();
-        self.set_input_motion(
-            j,
-            p * th.cos() - q * th.sin(),
-            big_v * th.cos(),
-            [at(-2.0), at(-1.0)],
-        );
+        self.set_input_motion(j, p, big_v, [at(-2.0), at(-1.0)]);
     }
 
     /// Feeds one block of input accelerations (`inputs[j]` for input j, all
     /// the same length) and appends every complete output row (p values a
     /// sample, see [`Self::channels`]) to `out`: all but the last two samples
     /// so far, which [`Self::finish`] emits.
-    pub fn process(&mut self, inputs: &[&[f64]], out: &mut Vec<f64>) {
+    ///
+    /// # Errors
+    /// [`SimError::InputCount`] unless there is one block per input,
+    /// [`SimError::UnequalLengths`], and [`SimError::DriveMismatch`] when the
+    /// simulator was built for an input's whole motion.
+    pub fn process(&mut self, inputs: &[&[f64]], out: &mut Vec<f64>) -> Result<(), SimError> {
+        if self.given.is_empty() && inputs.len() == self.inputs {
+            check_lengths(inputs.iter().map(|x| x.len()))?;
+            self.feed(inputs, out);
+            return Ok(());
+        }
+        let drives: Vec<Drive> = inputs.iter().map(|x| Drive::Acceleration(x)).collect();
+        self.process_motion(&drives, out)
+    }
+
+    /// Feeds one block of every input, each as its accelerations or its
+    /// whole motion as the simulator was built for (see [`Options`]), and
+    /// appends the complete rows to `out` as [`Self::process`] does.
+    ///
+    /// # Errors
+    /// As [`Self::process`].
+    pub fn process_motion(&mut self, inputs: &[Drive], out: &mut Vec<f64>) -> Result<(), SimError> {
+        if inputs.len() != self.inputs {
+            return Err(SimError::InputCount {
+                expected: self.inputs,
+                got: inputs.len(),
+            });
+        }
+        let mut cols: Vec<&[f64]> = Vec::with_capacity(self.m);
+        let mut lengths = Vec::with_capacity(3 * inputs.len());
+        for (j, d) in inputs.iter().enumerate() {
+            let given = self.given.contains(&j);
+            match (d, given) {
+                (Drive::Acceleration(a), false) => {
+                    cols.push(a);
+                    lengths.push(a.len());
+                }
+                (
+                    Drive::Motion {
+                        acceleration,
+                        displacement,
+                        velocity,
+                    },
+                    true,
+                ) => {
+                    cols.push(acceleration);
+                    lengths.extend([acceleration.len(), displacement.len(), velocity.len()]);
+                }
+                (d, _) => {
+                    let name = |given: bool| {
+                        if given {
+                            "its whole motion"
+                        } else {
+                            "accelerations"
+                        }
+                    };
+                    return Err(SimError::DriveMismatch {
+                        input: j,
+                        given: name(matches!(d, Drive::Motion { .. })),
+                        expected: name(given),
+                    });
+                }
+            }
+        }
+        check_lengths(lengths.into_iter())?;
+        for &j in &self.given {
+            if let Drive::Motion {
+                displacement,
+                velocity,
+                ..
+            } = inputs[j]
+            {
+                cols.push(velocity);
+                cols.push(displacement);
+            }
+        }
+        debug_assert!(inputs.iter().all(|d| d.len() == cols[0].len()));
+        self.feed(&cols, out);
+        Ok(())
+    }
+
+    /// Feeds one block of every driving column (checked: m slices of one length).
+    fn feed(&mut self, inputs: &[&[f64]], out: &mut Vec<f64>) {
         let len = inputs.first().map_or(0, |x| x.len());
         out.reserve(len * self.p);
-        let m = self.m;
+        let (m, g2) = (self.m, 2 * self.given.len());
+        let first_given = self.inputs;
         let mut k = 0;
         // The first two samples only fill the equaliser.
         while self.count < 2 && k < len {
@@ -402,6 +640,9 @@ impl Simulator {
             self.count += 1;
             k += 1;
         }
+        if self.count >= 2 && !self.begun {
+            self.begin();
+        }
         while k < len {
             let n = (len - k).min(CHUNK - self.pending);
             // One input at a time, its history in registers (a history
@@ -410,9 +651,25 @@ impl Simulator {
             for (j, (h, input)) in self.hist.iter_mut().zip(inputs).enumerate() {
                 let [mut h0, mut h1, mut h2, mut h3] = *h;
                 let slots = self.abuf[self.pending * m..].iter_mut().skip(j).step_by(m);
-                for (v, &x) in slots.zip(&input[k..k + n]) {
-                    *v = EQ[0] * h2 + EQ[1] * (h1 + h3) + EQ[2] * (h0 + x);
-                    (h0, h1, h2, h3) = (h1, h2, h3, x);
+                if j < first_given {
+                    for (v, &x) in slots.zip(&input[k..k + n]) {
+                        *v = EQ[0] * h2 + EQ[1] * (h1 + h3) + EQ[2] * (h0 + x);
+                        (h0, h1, h2, h3) = (h1, h2, h3, x);
+                    }
+                } else {
+                    // A given velocity or displacement: its centre sample
+                    // also feeds the rows as it is. Columns are (v, u) per
+                    // input; the rows take (u, v).
+                    let c = j - first_given;
+                    let at = c - c % 2 + (1 - c % 2);
+                    let raw = self.fbuf[self.pending * g2 + at..]
+                        .iter_mut()
+                        .step_by(g2.max(1));
+                    for ((v, r), &x) in slots.zip(raw).zip(&input[k..k + n]) {
+                        *v = EQ[0] * h2 + EQ[1] * (h1 + h3) + EQ[2] * (h0 + x);
+                        *r = h2;
+                        (h0, h1, h2, h3) = (h1, h2, h3, x);
+                    }
                 }
                 *h = [h0, h1, h2, h3];
             }
@@ -426,7 +683,42 @@ impl Simulator {
         self.flush(out);
     }
 
-    /// Appends the rows Y = C Z + D A of the pending samples to `out`.
+    /// With the first two samples of every column in the equaliser: the
+    /// look-back before them, and the initial state for a rest start.
+    fn begin(&mut self) {
+        self.begun = true;
+        for (c, h) in self.hist.iter_mut().enumerate() {
+            if self.lookback_set[c] {
+                continue;
+            }
+            let integrated = c < self.inputs && self.integrators[c].is_some();
+            if self.start == Start::Rest && integrated {
+                // An acceleration record from rest: nothing before it.
+                h[0] = 0.0;
+                h[1] = 0.0;
+            } else {
+                // Continued on its first slope.
+                let (x0, x1) = (h[2], h[3]);
+                h[1] = 2.0 * x0 - x1;
+                h[0] = 3.0 * x0 - 2.0 * x1;
+            }
+        }
+        if self.start == Start::Rest {
+            let sp = self.size_padded;
+            for g in 0..self.given.len() {
+                let col = self.inputs + 2 * g;
+                let (v0, u0) = (self.hist[col][2], self.hist[col + 1][2]);
+                for (c, x) in [(2 * g, u0), (2 * g + 1, v0)] {
+                    for (s, r) in self.state.iter_mut().zip(&self.rest[c * sp..(c + 1) * sp]) {
+                        *s += r * x;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Appends the rows Y = C Z + D A (+ F·given motion) of the pending
+    /// samples to `out`.
     fn flush(&mut self, out: &mut Vec<f64>) {
         let (k, p, sp, m) = (self.pending, self.p, self.size_padded, self.m);
         let pp = self.p_padded;
@@ -442,14 +734,24 @@ impl Simulator {
             m,
             modal: self.modal,
         };
-        kernel::advance(
-            &update,
-            &mut self.a_prev,
-            &self.abuf,
-            k,
-            &mut self.state,
-            &mut self.zbuf,
-        );
+        let mut skip = 0;
+        if self.fresh {
+            // The first row is the initial state at t = 0.
+            self.zbuf[..sp].copy_from_slice(&self.state);
+            self.a_prev.copy_from_slice(&self.abuf[..m]);
+            self.fresh = false;
+            skip = 1;
+        }
+        if k > skip {
+            kernel::advance(
+                &update,
+                &mut self.a_prev,
+                &self.abuf[skip * m..],
+                k - skip,
+                &mut self.state,
+                &mut self.zbuf[skip * sp..],
+            );
+        }
         let start = out.len();
         out.resize(start + k * p, 0.0);
         let rows = kernel::Rows {
@@ -463,10 +765,20 @@ impl Simulator {
             m,
         };
         kernel::outputs(&rows, &self.zbuf, &self.abuf, k, &mut out[start..]);
+        let g2 = 2 * self.given.len();
+        if g2 > 0 {
+            let rows = out[start..].chunks_exact_mut(p);
+            for (y, given) in rows.zip(self.fbuf.chunks_exact(g2)) {
+                for (yr, f) in y.iter_mut().zip(self.f.chunks_exact(g2)) {
+                    *yr += f.iter().zip(given).map(|(f, x)| f * x).sum::<f64>();
+                }
+            }
+        }
         self.pending = 0;
     }
 
-    /// Emits the last two rows, holding each input's last value beyond the end.
+    /// Emits the last two rows, each input continued on its last slope
+    /// beyond the end.
     pub fn finish(&mut self, out: &mut Vec<f64>) {
         let pending = self.count.min(2);
         if pending == 1 {
@@ -475,13 +787,23 @@ impl Simulator {
                 *h = [h[1], h[2], h[3], h[3]];
             }
         }
-        let m = self.m;
+        if pending > 0 && !self.begun {
+            self.begin();
+        }
+        let (m, g2, first_given) = (self.m, 2 * self.given.len(), self.inputs);
         for _ in 0..pending {
             let slot = &mut self.abuf[self.pending * m..(self.pending + 1) * m];
-            for (v, h) in slot.iter_mut().zip(self.hist.iter_mut()) {
+            for (c, (v, h)) in slot.iter_mut().zip(self.hist.iter_mut()).enumerate() {
                 let [h0, h1, h2, h3] = *h;
-                *v = EQ[0] * h2 + EQ[1] * (h1 + h3) + EQ[2] * (h0 + h3);
-                *h = [h1, h2, h3, h3];
+                // Beyond the end, continued on the last slope (constant
+                // after a record of one sample).
+                let next = if pending == 2 { 2.0 * h3 - h2 } else { h3 };
+                *v = EQ[0] * h2 + EQ[1] * (h1 + h3) + EQ[2] * (h0 + next);
+                if c >= first_given {
+                    let c = c - first_given;
+                    self.fbuf[self.pending * g2 + c - c % 2 + (1 - c % 2)] = h2;
+                }
+                *h = [h1, h2, h3, next];
             }
             self.pending += 1;
             if self.pending == CHUNK {
@@ -490,5 +812,16 @@ impl Simulator {
         }
         self.flush(out);
         self.count = 0;
+    }
+}
+
+/// All lengths equal.
+fn check_lengths(mut lengths: impl Iterator<Item = usize>) -> Result<(), SimError> {
+    let Some(first) = lengths.next() else {
+        return Ok(());
+    };
+    match lengths.find(|&l| l != first) {
+        Some(other) => Err(SimError::UnequalLengths { first, other }),
+        None => Ok(()),
     }
 }

@@ -28,10 +28,10 @@ pub struct ModalBasis {
     pub rows: Vec<(usize, f64, f64)>,
 }
 
-/// The modal basis of a state of size 2n + 2m, or `None` when it would not
-/// be accurate.
-pub fn modal_basis(sys: &System, phi: &DMatrix<f64>) -> Option<ModalBasis> {
-    let (n, m) = (sys.n(), sys.m());
+/// The modal basis of a state of size 2n + 2m (m: the inputs with
+/// integrators), or `None` when it would not be accurate.
+pub fn modal_basis(sys: &System, phi: &DMatrix<f64>, m: usize) -> Option<ModalBasis> {
+    let n = sys.n();
     let size = 2 * n + 2 * m;
     let eig = state_eigen(sys).ok()?;
     // Near-defective A_w (repeated poles, rigid-body pairs): refuse.

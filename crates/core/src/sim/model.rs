@@ -16,6 +16,14 @@
 //!
 //! State x = [w; ẇ; u; v] (2n + 2m), input a = ü (m):
 //! ẋ = A x + B a, and every reported channel is y = C_y x + D_y a.
+//!
+//! An input whose motion is *given* (a displacement or velocity record, a
+//! road profile) has no integrators: its u and v are known at every sample.
+//! Their columns of C_y become a feedthrough F (applied to the samples as
+//! they are, not interpolated), and, when w depends on them (G_C or G_K ≠ 0),
+//! their columns of A become extra driving inputs after the accelerations
+//! (zero when w does not depend on them): the driving vector is
+//! [ü (m); v_g, u_g for each given input g].
 
 use faer::Mat;
 use faer::linalg::solvers::Solve;
@@ -45,14 +53,30 @@ pub struct ChannelChoice {
 /// The continuous system and its channels.
 #[derive(Debug, Clone)]
 pub struct Continuous {
-    /// State matrix A (2n + 2m square).
+    /// State matrix A (2n + 2 × integrated inputs, square).
     pub a: DMatrix<f64>,
-    /// Input matrix B: the effect of the input accelerations.
+    /// Input matrix B over the driving vector: the m input accelerations,
+    /// then (v_g, u_g) of each given input (zero columns when w does not
+    /// depend on them).
     pub b: DMatrix<f64>,
     /// Channel rows C.
     pub c: DMatrix<f64>,
-    /// Channel feedthrough D.
+    /// Channel feedthrough D of the driving vector (zero on v_g, u_g).
     pub d: DMatrix<f64>,
+    /// Channel feedthrough of the given inputs' motion, columns (u_g, v_g)
+    /// for each given input g in order.
+    pub f: DMatrix<f64>,
+    /// The state at rest (q = q̇ = 0) per unit of each given input's
+    /// displacement and velocity at the start, columns as in `f`:
+    /// w = −R u, ẇ = −R v.
+    pub rest: DMatrix<f64>,
+    /// The inputs with integrators, in state order: integrator i holds u at
+    /// state 2n + i and v at 2n + (count) + i.
+    pub integrated: Vec<usize>,
+    /// The inputs whose motion is given, in the order of `f`'s columns.
+    pub given: Vec<usize>,
+    /// True when [w; ẇ] sees no integrator state (a block-diagonal A).
+    pub decoupled: bool,
     /// The channels, one per row of C and D.
     pub channels: Vec<Channel>,
     /// True when w is driven by the accelerations alone (G_C = G_K = 0).
@@ -68,9 +92,93 @@ fn unit_of(base: &str, suffix: &str) -> String {
     }
 }
 
-/// Builds the continuous form of `sys`.
-#[allow(clippy::too_many_lines)]
+/// Builds the continuous form of `sys`, every input's motion integrated
+/// from its acceleration.
 pub fn continuous(sys: &System, choice: ChannelChoice) -> Result<Continuous, AnalysisError> {
+    continuous_with(sys, choice, &vec![false; sys.m()])
+}
+
+/// Builds the continuous form of `sys`; `given[j]` says that input j's
+/// displacement and velocity are given with its acceleration.
+pub fn continuous_with(
+    sys: &System,
+    choice: ChannelChoice,
+    given: &[bool],
+) -> Result<Continuous, AnalysisError> {
+    let full = full_form(sys, choice)?;
+    Ok(reduce(sys, full, given))
+}
+
+/// The form with every input integrated, and R.
+struct Full {
+    cont: Continuous,
+    r: DMatrix<f64>,
+}
+
+/// Drops the integrators of the given inputs: their columns of A move to B
+/// (when w depends on them) and their columns of C to F.
+fn reduce(sys: &System, full: Full, given: &[bool]) -> Continuous {
+    let (n, m) = (sys.n(), sys.m());
+    let Full { cont, r } = full;
+    let is_given = |j: usize| given.get(j).copied().unwrap_or(false);
+    let integrated: Vec<usize> = (0..m).filter(|&j| !is_given(j)).collect();
+    let given: Vec<usize> = (0..m).filter(|&j| is_given(j)).collect();
+    let kept: Vec<usize> = (0..2 * n)
+        .chain(integrated.iter().map(|&j| 2 * n + j))
+        .chain(integrated.iter().map(|&j| 2 * n + m + j))
+        .collect();
+    let size = kept.len();
+    // Every given input has its (v, u) driving columns, zero when w does
+    // not depend on them: the simulator reads their samples from there.
+    let md = m + 2 * given.len();
+    let p = cont.c.nrows();
+    let a = DMatrix::from_fn(size, size, |i, k| cont.a[(kept[i], kept[k])]);
+    let mut b = DMatrix::<f64>::zeros(size, md);
+    let mut d = DMatrix::<f64>::zeros(p, md);
+    for j in 0..m {
+        for i in 0..size {
+            b[(i, j)] = cont.b[(kept[i], j)];
+        }
+        for k in 0..p {
+            d[(k, j)] = cont.d[(k, j)];
+        }
+    }
+    let mut f = DMatrix::<f64>::zeros(p, 2 * given.len());
+    let mut rest = DMatrix::<f64>::zeros(size, 2 * given.len());
+    for (g, &j) in given.iter().enumerate() {
+        let (uc, vc) = (2 * n + j, 2 * n + m + j);
+        for i in 0..size {
+            b[(i, m + 2 * g)] = cont.a[(kept[i], vc)];
+            b[(i, m + 2 * g + 1)] = cont.a[(kept[i], uc)];
+        }
+        for k in 0..p {
+            f[(k, 2 * g)] = cont.c[(k, uc)];
+            f[(k, 2 * g + 1)] = cont.c[(k, vc)];
+        }
+        for i in 0..n {
+            rest[(i, 2 * g)] = -r[(i, j)];
+            rest[(n + i, 2 * g + 1)] = -r[(i, j)];
+        }
+    }
+    let c = DMatrix::from_fn(p, size, |k, i| cont.c[(k, kept[i])]);
+    let decoupled = (0..2 * n).all(|i| (2 * n..size).all(|k| a[(i, k)] == 0.0));
+    Continuous {
+        a,
+        b,
+        c,
+        d,
+        f,
+        rest,
+        drift_free: cont.drift_free,
+        channels: cont.channels,
+        integrated,
+        given,
+        decoupled,
+    }
+}
+
+#[allow(clippy::too_many_lines)]
+fn full_form(sys: &System, choice: ChannelChoice) -> Result<Full, AnalysisError> {
     let (n, m) = (sys.n(), sys.m());
     let big = 2 * n + 2 * m;
     // R (n×m): quasi-static motion per unit input displacement.
@@ -228,12 +336,20 @@ pub fn continuous(sys: &System, choice: ChannelChoice) -> Result<Continuous, Ana
         c.row_mut(k).copy_from(&rc.row(0));
         d.row_mut(k).copy_from(&rd.row(0));
     }
-    Ok(Continuous {
-        a,
-        b,
-        c,
-        d,
-        channels,
-        drift_free,
+    Ok(Full {
+        cont: Continuous {
+            a,
+            b,
+            c,
+            d,
+            f: DMatrix::zeros(p, 0),
+            rest: DMatrix::zeros(big, 0),
+            channels,
+            drift_free,
+            integrated: (0..m).collect(),
+            given: Vec::new(),
+            decoupled: drift_free,
+        },
+        r,
     })
 }
