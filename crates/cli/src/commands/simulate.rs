@@ -4,6 +4,7 @@ use std::io::Write;
 
 use anyhow::{Context as _, Result, anyhow, bail};
 use bodyvib_core::sim::convert::{InputKind, MotionBlock, ToMotion};
+use bodyvib_core::sim::profile::Profile;
 use bodyvib_core::sim::signal::{Generator, Kind, Psd};
 use bodyvib_core::sim::{ChannelChoice, Options, Simulator, Start};
 use bodyvib_exposure::metrics::{Metrics, Summary};
@@ -21,6 +22,8 @@ use crate::table::{Table, num};
 enum Drive {
     Still,
     Signal(Box<Generator>),
+    /// A road profile: the whole motion.
+    Profile(Box<Profile>),
     Sine {
         hz: f64,
         amplitude: f64,
@@ -42,7 +45,7 @@ impl Drive {
             Drive::Record {
                 convert: Some(_),
                 ..
-            }
+            } | Drive::Profile(_)
         )
     }
 }
@@ -168,6 +171,12 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
         let generator = Generator::new(kind, fs_synthetic).map_err(|e| anyhow!("{e}"))?;
         drives[target()?] = Drive::Signal(Box::new(generator));
+    }
+    if let Some(road) = road(args, fs_synthetic, &mut psd)? {
+        if !args.input.is_empty() {
+            bail!("give either a synthetic signal or --input records, not both");
+        }
+        drives[target()?] = Drive::Profile(Box::new(road));
     }
     for spec in &args.input {
         let (name, file) = spec
@@ -356,6 +365,14 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
                     g.fill(want, block);
                     got = Some(got.map_or(want, |g: usize| g.min(want)));
                 }
+                Drive::Profile(road) => {
+                    if let Some(m) = &mut buf.motion {
+                        road.fill(want, m);
+                    }
+                    raw = Some(want);
+                    let len = buf.len();
+                    got = Some(got.map_or(len, |g: usize| g.min(len)));
+                }
                 Drive::Sine { hz, amplitude } => {
                     let w = 2.0 * std::f64::consts::PI * *hz / fs;
                     block.extend(
@@ -452,7 +469,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     }
     // With a random input of known PSD, the same a_w from the frequency
     // response: (∫ G |H|² |W|² df)^½ (so SEAT both ways).
-    let driven = drives.iter().position(|d| matches!(d, Drive::Signal(_)));
+    let driven = drives
+        .iter()
+        .position(|d| matches!(d, Drive::Signal(_) | Drive::Profile(_)));
     let predicted: Vec<Option<f64>> = match (&psd, driven) {
         (Some(g), Some(j)) => summaries
             .iter()
@@ -550,19 +569,6 @@ fn synthetic(args: &SimulateArgs, psd_out: &mut Option<Psd>) -> Result<Option<Ki
             seed: args.seed,
         }));
     }
-    if let (Some(class), Some(speed)) = (&args.road, args.speed) {
-        let mut chars = class.trim().chars();
-        let c = match (chars.next(), chars.next()) {
-            (Some(c), None) => c,
-            _ => bail!("--road: `{class}` is not a class A–H"),
-        };
-        let psd = Psd::road(c, speed).map_err(|e| anyhow!("--road: {e}"))?;
-        *psd_out = Some(psd.clone());
-        return Ok(Some(Kind::Random {
-            psd,
-            seed: args.seed,
-        }));
-    }
     if let Some(spec) = &args.shock {
         let (pulse, at) = match spec.split_once('@') {
             Some((p, t)) => (p, num(t, "--shock")?),
@@ -578,6 +584,24 @@ fn synthetic(args: &SimulateArgs, psd_out: &mut Option<Psd>) -> Result<Option<Ki
         }));
     }
     Ok(None)
+}
+
+/// The road profile asked for (`--road` at `--speed`), and its acceleration
+/// PSD for the prediction.
+fn road(args: &SimulateArgs, fs: f64, psd_out: &mut Option<Psd>) -> Result<Option<Profile>> {
+    let (Some(class), Some(speed)) = (&args.road, args.speed) else {
+        return Ok(None);
+    };
+    let mut chars = class.trim().chars();
+    let c = match (chars.next(), chars.next()) {
+        (Some(c), None) => c,
+        _ => bail!("--road: `{class}` is not a class A–H"),
+    };
+    *psd_out = Some(Psd::road(c, speed).map_err(|e| anyhow!("--road: {e}"))?);
+    let displacement = Psd::road_displacement(c, speed).map_err(|e| anyhow!("--road: {e}"))?;
+    Ok(Some(
+        Profile::new(displacement, args.seed, fs).map_err(|e| anyhow!("--road: {e}"))?,
+    ))
 }
 
 /// a_w of `signal` (an input, or `<output>_acc`) from the frequency

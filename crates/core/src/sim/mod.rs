@@ -30,6 +30,7 @@ mod kernel;
 mod kernel_avx;
 mod modal_form;
 pub mod model;
+pub mod profile;
 pub mod signal;
 
 use nalgebra::DMatrix;

@@ -95,6 +95,21 @@ impl Psd {
         Psd::new(pts)
     }
 
+    /// The ISO 8608 road of class `class` (A–H) at `speed_m_s` as the
+    /// displacement PSD in time (m²/Hz): G(f) = Gd(f/v)/v = Gd(n0) n0² v / f²
+    /// between 0.011v and 2.83v Hz (the standard's band of 0.011–2.83
+    /// cycle/m), zero outside. A profile made from it is band-limited: no
+    /// mean and no drift, with r.m.s. √(Gd(n0) n0² (1/0.011 − 1/2.83)) m
+    /// whatever the speed (15 mm for class C).
+    ///
+    /// # Errors
+    /// As [`Psd::road`].
+    pub fn road_displacement(class: char, speed_m_s: f64) -> Result<Psd, SignalError> {
+        let acc = Psd::road(class, speed_m_s)?;
+        let w4 = |f: f64| (2.0 * std::f64::consts::PI * f).powi(4);
+        Psd::new(acc.points.iter().map(|&(f, g)| (f, g / w4(f))).collect())
+    }
+
     /// The level at `f` (Hz).
     pub fn at(&self, f: f64) -> f64 {
         let p = &self.points;
