@@ -366,3 +366,111 @@ fn coarse_sampling_is_warned_about_after_a_successful_run() {
         run.stderr
     );
 }
+
+/// The issue-12 report as a user ran it: a 5 cm/s base displacement ramp
+/// (20 s at 1 kHz) given with `--kind displacement` ended at 1.262 m and
+/// 0.0631 m/s. It must end at 1.000 m and 0.050 m/s, the mass with it, from
+/// either start.
+#[test]
+fn a_displacement_ramp_record_ends_where_it_ends() {
+    let dir = Dir::new();
+    let model = dir.write(
+        "cushion.toml",
+        "format = \"bodyvib-model/1\"\n\
+         coordinates = [{ name = \"z\", unit = \"m\" }]\n\
+         inputs = [{ name = \"seat\", symbol = \"u\", unit = \"m\" }]\n\
+         inertias = [{ value = 55, motion = \"z\" }]\n\
+         elements = [{ stiffness = 54282.8, damping = 1036.7, stretch = \"z - u\" }]\n\
+         outputs = [{ name = \"mass\", motion = \"z\" }, { name = \"base\", motion = \"u\" }]\n",
+    );
+    let mut ramp = String::from("t,u\n");
+    for k in 0..=20_000 {
+        ramp.push_str(&format!(
+            "{},{}\n",
+            k as f64 / 1000.0,
+            0.05 * k as f64 / 1000.0
+        ));
+    }
+    let rec = dir.write("ramp.csv", &ramp);
+    let out = dir.path().join("out.csv");
+    for start in ["consistent", "rest"] {
+        let run = bodyvib(&[
+            "simulate",
+            model.to_str().unwrap(),
+            "--input",
+            &format!("seat={}", rec.display()),
+            "--kind",
+            "displacement",
+            "--start",
+            start,
+            "--output",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(run.ok(), "");
+        let (h, cols) = csv_columns(&std::fs::read_to_string(&out).unwrap());
+        let last = |name: &str| {
+            *cols[h.iter().position(|c| c == name).unwrap()]
+                .last()
+                .unwrap()
+        };
+        assert_eq!(cols[0].len(), 20_001);
+        assert!((last("base_disp") - 1.0).abs() < 1e-9, "{start}");
+        assert!((last("base_vel") - 0.05).abs() < 1e-9, "{start}");
+        assert!((last("mass_disp") - 1.0).abs() < 1e-6, "{start}");
+        assert!((last("mass_vel") - 0.05).abs() < 1e-7, "{start}");
+        // From rest the mass starts still; moving with the base, at 5 cm/s.
+        let first = cols[h.iter().position(|c| c == "mass_vel").unwrap()][0];
+        let want = if start == "rest" { 0.0 } else { 0.05 };
+        assert!((first - want).abs() < 1e-9, "{start}: {first}");
+    }
+    let bad = bodyvib(&[
+        "simulate",
+        model.to_str().unwrap(),
+        "--sine",
+        "2:1",
+        "--start",
+        "still",
+    ]);
+    assert!(!bad.success());
+    assert!(
+        bad.stderr.contains("invalid value 'still' for '--start"),
+        "{}",
+        bad.stderr
+    );
+}
+
+/// `--road` is a displacement profile: the absolute displacements are
+/// centimetres, like the class C profile, not metres.
+#[test]
+fn a_road_moves_the_car_by_centimetres() {
+    let run = bodyvib(&[
+        "simulate",
+        "ride-quarter-car",
+        "--road",
+        "C",
+        "--speed",
+        "20",
+        "--duration",
+        "300",
+        "--outputs",
+        "floor_vertical,tyre_deflection,tyre_load",
+        "--format",
+        "json",
+    ])
+    .json();
+    let rms = |name: &str| {
+        run["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name)
+            .unwrap()["rms"]
+            .as_f64()
+            .unwrap()
+    };
+    let floor = rms("floor_vertical_disp");
+    assert!((0.005..0.05).contains(&floor), "floor r.m.s. {floor} m");
+    // The dynamic tyre load is the road's force on the tyre.
+    assert!((rms("tyre_load_disp") / rms("road_force") - 1.0).abs() < 1e-9);
+    assert!((rms("tyre_deflection_disp") * 200_000.0 / rms("road_force") - 1.0).abs() < 1e-9);
+}
