@@ -49,36 +49,41 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 
 /// A file written as results are computed, that appears under its name only
 /// when complete: a temporary file beside it, renamed by [`Streamed::commit`]
-/// and removed if dropped before.
+/// and removed if dropped before (on an error, or a panic's unwinding).
 pub struct Streamed {
     path: std::path::PathBuf,
     tmp: std::path::PathBuf,
-    file: std::io::BufWriter<std::fs::File>,
     committed: bool,
 }
 
 impl Streamed {
-    pub fn create(path: &Path) -> Result<Self> {
+    /// The guard and the writer of the temporary file.
+    pub fn create(path: &Path) -> Result<(Self, std::io::BufWriter<std::fs::File>)> {
         let tmp = temporary(path);
         let file = std::fs::File::create(&tmp)
             .with_context(|| format!("{}: cannot write", path.display()))?;
-        Ok(Streamed {
-            path: path.to_path_buf(),
-            tmp,
-            file: std::io::BufWriter::with_capacity(1 << 20, file),
-            committed: false,
-        })
+        Ok((
+            Streamed {
+                path: path.to_path_buf(),
+                tmp,
+                committed: false,
+            },
+            std::io::BufWriter::with_capacity(1 << 20, file),
+        ))
     }
 
-    pub fn writer(&mut self) -> &mut std::io::BufWriter<std::fs::File> {
-        &mut self.file
+    /// The final path.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
 
+    /// Makes the written (and flushed) file durable and gives it its name.
     pub fn commit(mut self) -> Result<()> {
         let path = self.path.clone();
         let ctx = || format!("{}: cannot write", path.display());
-        self.file.flush().with_context(ctx)?;
-        self.file.get_ref().sync_all().with_context(ctx)?;
+        std::fs::File::open(&self.tmp)
+            .and_then(|f| f.sync_all())
+            .with_context(ctx)?;
         std::fs::rename(&self.tmp, &self.path).with_context(ctx)?;
         self.committed = true;
         Ok(())

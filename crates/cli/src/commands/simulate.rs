@@ -1,7 +1,5 @@
 //! `simulate`: the time-domain response to input accelerations.
 
-use std::io::Write;
-
 use anyhow::{Context as _, Result, anyhow, bail};
 use bodyvib_core::sim::convert::{InputKind, MotionBlock, ToMotion};
 use bodyvib_core::sim::profile::Profile;
@@ -14,9 +12,10 @@ use serde_json::json;
 
 use super::{in_model, load};
 use crate::args::{KindArg, ShowFormat, SimulateArgs, StartArg};
-use crate::output::{Streamed, emit};
+use crate::output::{Streamed, emit, write_atomic};
 use crate::progress::Progress;
 use crate::table::{Table, num};
+use bodyvib_exposure::record::write::{SeriesFormat, SeriesMeta, SeriesWriter};
 
 /// Where one input's acceleration comes from.
 enum Drive {
@@ -277,13 +276,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let channels = sim.channels().to_vec();
     let p = channels.len();
     let file = match &args.out.output {
-        Some(path) => {
-            let mut f = Streamed::create(path)?;
-            let mut header = vec!["time_s".to_string()];
-            header.extend(channels.iter().map(|c| c.name.clone()));
-            writeln!(f.writer(), "{}", header.join(",")).context("writing")?;
-            Some(f)
-        }
+        Some(path) => Some(Series::create(path, &channels, fs, samples)?),
         None => None,
     };
     // Per channel: r.m.s. and peak; with --evaluate, the weighted quantities
@@ -334,13 +327,11 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let mut scratch: Vec<Vec<f64>> = Vec::new();
     let mut sink = Sink {
         p,
-        fs,
         emitted: 0,
         plain,
         evals,
         weighted: Vec::new(),
         file,
-        line: String::new(),
         rows: Vec::new(),
     };
     let mut done: u64 = 0;
@@ -425,14 +416,15 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         buf.clear();
     }
     for (j, d) in drives.iter_mut().enumerate() {
-        if let (
-            Drive::Record {
-                convert: Some(c), ..
-            },
-            Some(m),
-        ) = (d, &mut inputs[j].motion)
-        {
-            c.finish(m);
+        match (d, &mut inputs[j].motion) {
+            (
+                Drive::Record {
+                    convert: Some(c), ..
+                },
+                Some(m),
+            ) => c.finish(m),
+            (Drive::Profile(road), Some(m)) => road.finish(m),
+            _ => {}
         }
     }
     let n_tail = inputs.iter().map(InputBuf::len).max().unwrap_or(0);
@@ -662,14 +654,12 @@ fn read_psd(path: &str) -> Result<Vec<(f64, f64)>> {
 /// Where finished rows go: the statistics, the evaluations and the file.
 struct Sink {
     p: usize,
-    fs: f64,
     /// Rows taken so far.
     emitted: u64,
     plain: Vec<(f64, f64)>,
     evals: Vec<Eval>,
     weighted: Vec<f64>,
-    file: Option<Streamed>,
-    line: String,
+    file: Option<Series>,
     rows: Vec<f64>,
 }
 
@@ -697,13 +687,12 @@ impl Sink {
     }
 
     fn take(&mut self, rows: &[f64], inputs: &[InputBuf]) -> Result<()> {
-        let (p, fs, first_sample) = (self.p, self.fs, self.emitted);
-        let (plain, evals, weighted, file, line) = (
+        let p = self.p;
+        let (plain, evals, weighted, file) = (
             &mut self.plain,
             &mut self.evals,
             &mut self.weighted,
             &mut self.file,
-            &mut self.line,
         );
         for row in rows.chunks_exact(p) {
             for (s, v) in plain.iter_mut().zip(row) {
@@ -725,17 +714,9 @@ impl Sink {
             e.metrics.push(weighted);
         }
         if let Some(f) = file {
-            let w = f.writer();
-            for (i, row) in rows.chunks_exact(p).enumerate() {
-                line.clear();
-                line.push_str(&format!("{}", (first_sample + i as u64) as f64 / fs));
-                for v in row {
-                    line.push(',');
-                    line.push_str(&format!("{v:e}"));
-                }
-                line.push('\n');
-                w.write_all(line.as_bytes()).context("writing")?;
-            }
+            f.writer
+                .write(rows)
+                .with_context(|| format!("{}: cannot write", f.guard.path().display()))?;
         }
         self.emitted += (rows.len() / p) as u64;
         Ok(())
@@ -852,4 +833,70 @@ fn to_table(
         out.push_str(&t.render());
     }
     out
+}
+
+/// An output file of rows being written: CSV, WAV or NPY by its extension,
+/// the binary ones with a JSON sidecar of names, units and rate.
+pub(crate) struct Series {
+    guard: Streamed,
+    writer: SeriesWriter<std::io::BufWriter<std::fs::File>>,
+    meta: SeriesMeta,
+}
+
+impl Series {
+    /// Starts `path` for `channels` at `fs`, refusing up front a length
+    /// (when known) that the format cannot hold.
+    pub(crate) fn create(
+        path: &std::path::Path,
+        channels: &[bodyvib_core::sim::Channel],
+        fs: f64,
+        samples: Option<u64>,
+    ) -> Result<Series> {
+        let format = SeriesFormat::of_path(path);
+        let named: Vec<(String, String)> = channels
+            .iter()
+            .map(|c| (c.name.clone(), c.unit.clone()))
+            .collect();
+        let ctx = || format!("{}: cannot write", path.display());
+        format
+            .check_capacity(samples.unwrap_or(0), named.len())
+            .with_context(ctx)?;
+        let (guard, file) = Streamed::create(path)?;
+        let writer = SeriesWriter::new(format, file, &named, fs).with_context(ctx)?;
+        Ok(Series {
+            guard,
+            writer,
+            meta: SeriesMeta {
+                format,
+                fs_hz: fs,
+                samples: 0,
+                channels: named,
+            },
+        })
+    }
+
+    /// Completes the file and, for WAV and NPY, writes the sidecar
+    /// `<stem>.json` beside it; neither appears unless both are whole.
+    pub(crate) fn commit(self) -> Result<()> {
+        let Series {
+            guard,
+            writer,
+            mut meta,
+        } = self;
+        let path = guard.path().to_path_buf();
+        meta.samples = writer.rows();
+        writer
+            .finish()
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+        if meta.format == SeriesFormat::Csv {
+            return guard.commit();
+        }
+        let sidecar = path.with_extension("json");
+        guard.commit()?;
+        if let Err(e) = write_atomic(&sidecar, meta.to_json().as_bytes()) {
+            let _ = std::fs::remove_file(&path);
+            return Err(e).with_context(|| format!("{}: cannot write", sidecar.display()));
+        }
+        Ok(())
+    }
 }

@@ -474,3 +474,147 @@ fn a_road_moves_the_car_by_centimetres() {
     assert!((rms("tyre_load_disp") / rms("road_force") - 1.0).abs() < 1e-9);
     assert!((rms("tyre_deflection_disp") * 200_000.0 / rms("road_force") - 1.0).abs() < 1e-9);
 }
+
+/// Reads an NPY file as the format's specification says: magic, version
+/// 1.0, a little-endian u16 header length, a Python dict literal, then the
+/// data (here float32, C order).
+fn read_npy(bytes: &[u8]) -> (Vec<usize>, Vec<f32>) {
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+    let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    assert_eq!((10 + len) % 64, 0, "header not aligned");
+    let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
+    assert!(header.ends_with('\n'));
+    assert!(header.contains("'descr': '<f4'") && header.contains("'fortran_order': False"));
+    let shape = header
+        .split("'shape': (")
+        .nth(1)
+        .unwrap()
+        .split(')')
+        .next()
+        .unwrap();
+    let shape: Vec<usize> = shape
+        .split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| s.trim().parse().unwrap())
+        .collect();
+    let data = bytes[10 + len..]
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
+    (shape, data)
+}
+
+/// `--output FILE.npy` and `FILE.wav` hold the CSV's values to float32
+/// precision, one column per channel, with names, units and rate in the
+/// sidecar `FILE.json`; the format follows the extension.
+#[test]
+fn binary_outputs_equal_the_csv() {
+    let dir = Dir::new();
+    let run = |name: &str| {
+        let path = dir.path().join(name);
+        let args = [
+            "simulate",
+            "seated7-on-cushion",
+            "--random",
+            "1-20:0.05",
+            "--duration",
+            "20",
+            "--output",
+            path.to_str().unwrap(),
+        ];
+        assert_eq!(bodyvib(&args).ok(), "");
+        path
+    };
+    let (header, cols) = csv_columns(&std::fs::read_to_string(run("a.csv")).unwrap());
+    let channels = header.len() - 1;
+    let rows = cols[0].len();
+    assert_eq!(rows, 20_000);
+    let close = |got: f32, want: f64, what: &str| {
+        assert!(
+            (got as f64 - want).abs() <= 1e-7 * want.abs() + 1e-30,
+            "{what}: {got} against {want}"
+        );
+    };
+    let npy = std::fs::read(run("a.npy")).unwrap();
+    let (shape, data) = read_npy(&npy);
+    assert_eq!(shape, [rows, channels]);
+    for r in (0..rows).step_by(37) {
+        for c in 0..channels {
+            close(data[r * channels + c], cols[c + 1][r], "npy");
+        }
+    }
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("a.json")).unwrap()).unwrap();
+    assert_eq!(meta["format"], "npy");
+    assert_eq!(meta["fs_hz"].as_f64(), Some(1000.0));
+    assert_eq!(meta["samples"].as_u64(), Some(rows as u64));
+    let names: Vec<&str> = meta["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        header[1..].iter().map(String::as_str).collect::<Vec<_>>()
+    );
+    assert_eq!(meta["channels"][0]["unit"], "m");
+    let wav = run("b.wav");
+    let mut reader = hound::WavReader::open(&wav).unwrap();
+    let spec = reader.spec();
+    assert_eq!(
+        (
+            spec.channels as usize,
+            spec.sample_rate,
+            spec.bits_per_sample
+        ),
+        (channels, 1000, 32)
+    );
+    assert_eq!(spec.sample_format, hound::SampleFormat::Float);
+    let samples: Vec<f32> = reader.samples::<f32>().map(Result::unwrap).collect();
+    assert_eq!(samples.len(), rows * channels);
+    for r in (0..rows).step_by(41) {
+        for c in 0..channels {
+            close(samples[r * channels + c], cols[c + 1][r], "wav");
+        }
+    }
+    let meta = std::fs::read_to_string(dir.path().join("b.json")).unwrap();
+    assert!(meta.contains("\"format\": \"wav\""));
+    // Nothing else is left in the folder (no temporary files).
+    let mut left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["a.csv", "a.json", "a.npy", "b.json", "b.wav"]);
+}
+
+/// A WAV file's limits, said up front in one line.
+#[test]
+fn wav_limits_are_refused_up_front() {
+    let dir = Dir::new();
+    let out = dir.path().join("long.wav");
+    let run = bodyvib(&[
+        "simulate",
+        "ride-quarter-car",
+        "--sine",
+        "2:1",
+        "--duration",
+        "24h",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    run.error_with(&["long.wav", "more than a WAV file holds (4 GiB): write .npy"]);
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
+    let run = bodyvib(&[
+        "simulate",
+        "seated7",
+        "--sine",
+        "2:1",
+        "--fs",
+        "999.5",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    run.error_with(&["a WAV file needs a whole sampling rate in Hz, not 999.5 Hz"]);
+}

@@ -6,6 +6,7 @@ mod csv;
 mod duration;
 mod memory;
 mod wav;
+pub mod write;
 
 use std::path::Path;
 
