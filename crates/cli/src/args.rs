@@ -231,6 +231,10 @@ pub struct EvaluateArgs {
     /// spectrum and the weighting curve.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Write each axis's frequency-weighted acceleration (before k) to FILE:
+    /// .csv, .wav or .npy (float32, names in the sidecar FILE.json).
+    #[arg(long, value_name = "FILE")]
+    pub export_weighted: Option<PathBuf>,
     #[command(flatten)]
     pub out: OutputArgs,
 }

@@ -4,6 +4,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use bodyvib_exposure::record::write::{SeriesFormat, SeriesMeta, SeriesWriter};
 
 /// Writes `text` to `path` (atomically: a temporary file in the same folder,
 /// then a rename) or to standard output (no path, or `-`, as in most tools).
@@ -95,5 +96,75 @@ impl Drop for Streamed {
         if !self.committed {
             let _ = std::fs::remove_file(&self.tmp);
         }
+    }
+}
+
+/// An output file of rows being written: CSV, WAV or NPY by its extension,
+/// the binary ones with a JSON sidecar of names, units and rate.
+pub struct Series {
+    guard: Streamed,
+    writer: SeriesWriter<std::io::BufWriter<std::fs::File>>,
+    meta: SeriesMeta,
+}
+
+impl Series {
+    /// Starts `path` for `channels` at `fs`, refusing up front a length
+    /// (when known) that the format cannot hold.
+    pub fn create(
+        path: &std::path::Path,
+        named: &[(String, String)],
+        fs: f64,
+        samples: Option<u64>,
+    ) -> Result<Series> {
+        let format = SeriesFormat::of_path(path);
+        let ctx = || format!("{}: cannot write", path.display());
+        format
+            .check_capacity(samples.unwrap_or(0), named.len())
+            .with_context(ctx)?;
+        let (guard, file) = Streamed::create(path)?;
+        let writer = SeriesWriter::new(format, file, named, fs).with_context(ctx)?;
+        Ok(Series {
+            guard,
+            writer,
+            meta: SeriesMeta {
+                format,
+                fs_hz: fs,
+                samples: 0,
+                channels: named.to_vec(),
+            },
+        })
+    }
+
+    /// Appends rows (one value per channel a sample).
+    pub fn write(&mut self, rows: &[f64]) -> Result<()> {
+        let path = self.guard.path();
+        self.writer
+            .write(rows)
+            .with_context(|| format!("{}: cannot write", path.display()))
+    }
+
+    /// Completes the file and, for WAV and NPY, writes the sidecar
+    /// `<stem>.json` beside it; neither appears unless both are whole.
+    pub fn commit(self) -> Result<()> {
+        let Series {
+            guard,
+            writer,
+            mut meta,
+        } = self;
+        let path = guard.path().to_path_buf();
+        meta.samples = writer.rows();
+        writer
+            .finish()
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+        if meta.format == SeriesFormat::Csv {
+            return guard.commit();
+        }
+        let sidecar = path.with_extension("json");
+        guard.commit()?;
+        if let Err(e) = write_atomic(&sidecar, meta.to_json().as_bytes()) {
+            let _ = std::fs::remove_file(&path);
+            return Err(e).with_context(|| format!("{}: cannot write", sidecar.display()));
+        }
+        Ok(())
     }
 }

@@ -251,11 +251,31 @@ struct Lane {
 
 /// Evaluates `axes` of `source` in one pass. `progress` is called after every
 /// block with the source's progress (done, total).
+///
+/// # Errors
+/// [`ExposureError`] for a bad τ, a rate too low for a weighting, and any
+/// error reading the record.
 pub fn evaluate(
     source: &mut dyn Source,
     axes: &[AxisSpec],
     options: &EvalOptions,
     progress: &mut dyn FnMut(u64, Option<u64>),
+) -> Result<Vec<AxisResult>, ExposureError> {
+    evaluate_with(source, axes, options, progress, &mut |_, _| Ok(()))
+}
+
+/// As [`evaluate`], handing every block of each axis's frequency-weighted
+/// signal (m/s² or rad/s², before the factor k) to `weighted` as
+/// (axis index, samples), in order, as it is computed.
+///
+/// # Errors
+/// As [`evaluate`], and whatever `weighted` returns.
+pub fn evaluate_with(
+    source: &mut dyn Source,
+    axes: &[AxisSpec],
+    options: &EvalOptions,
+    progress: &mut dyn FnMut(u64, Option<u64>),
+    sink: &mut dyn FnMut(usize, &[f64]) -> Result<(), ExposureError>,
 ) -> Result<Vec<AxisResult>, ExposureError> {
     let fs = source.fs_hz();
     if !(options.tau_s.is_finite() && options.tau_s > 0.0) {
@@ -293,10 +313,11 @@ pub fn evaluate(
         if n == 0 {
             break;
         }
-        for lane in &mut lanes {
+        for (i, lane) in lanes.iter_mut().enumerate() {
             let input = &blocks[lane.spec.channel];
             weighted.clear();
             lane.filter.process(input, &mut weighted);
+            sink(i, &weighted)?;
             lane.metrics.push(&weighted);
             if let Some(t) = &mut lane.trace {
                 t.push(&weighted);
@@ -310,11 +331,17 @@ pub fn evaluate(
         progress(done, total);
     }
     let names = source.channels().to_vec();
+    let mut tails = Vec::with_capacity(lanes.len());
+    for (i, lane) in lanes.iter_mut().enumerate() {
+        let mut tail = Vec::new();
+        lane.filter.finish(&mut tail);
+        sink(i, &tail)?;
+        tails.push(tail);
+    }
     Ok(lanes
         .into_iter()
-        .map(|mut lane| {
-            weighted.clear();
-            lane.filter.finish(&mut weighted);
+        .zip(tails)
+        .map(|(mut lane, weighted)| {
             lane.metrics.push(&weighted);
             if let Some(t) = &mut lane.trace {
                 t.push(&weighted);

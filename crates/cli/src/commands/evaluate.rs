@@ -4,13 +4,15 @@ use anyhow::{Context as _, Result, anyhow, bail};
 use bodyvib_exposure::assess::{Report, assess};
 use bodyvib_exposure::context::Context;
 use bodyvib_exposure::daily::Assessment;
-use bodyvib_exposure::evaluate::{AxisChoice, AxisResult, EvalOptions, evaluate, plan_axes};
+use bodyvib_exposure::evaluate::{
+    AxisChoice, AxisResult, AxisSpec, EvalOptions, evaluate, evaluate_with, plan_axes,
+};
 use bodyvib_exposure::record::{ReadOptions, open, parse_duration};
 use bodyvib_exposure::{ExposureError, Weighting};
 use serde_json::{Value, json};
 
 use crate::args::{ContextArg, EvaluateArgs, ShowFormat};
-use crate::output::emit;
+use crate::output::{Series, emit};
 use crate::progress::Progress;
 use crate::table::{Table, num};
 
@@ -58,6 +60,12 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         fs_hz: args.fs,
         sensitivity: args.sensitivity,
     };
+    if args.export_weighted.is_some() && args.files.len() > 1 {
+        bail!(
+            "--export-weighted: one record at a time ({} given)",
+            args.files.len()
+        );
+    }
     let mut records = Vec::new();
     for (i, path) in args.files.iter().enumerate() {
         let name = path.display().to_string();
@@ -65,10 +73,27 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         let mut source = open(path, &read).map_err(at)?;
         let axes = plan_axes(source.channels(), context, &choice).map_err(at)?;
         let mut progress = Progress::new(&name);
-        let result = evaluate(source.as_mut(), &axes, &options, &mut |d, t| {
-            progress.update(d, t)
-        })
-        .map_err(at)?;
+        let mut update = |d, t| progress.update(d, t);
+        let result = match &args.export_weighted {
+            None => evaluate(source.as_mut(), &axes, &options, &mut update).map_err(at)?,
+            Some(out) => {
+                let names = source.channels().to_vec();
+                let mut export = Export::new(out, &axes, &names, source.fs_hz())?;
+                let result = evaluate_with(
+                    source.as_mut(),
+                    &axes,
+                    &options,
+                    &mut update,
+                    &mut |axis, x| export.push(axis, x),
+                );
+                let result = match (result, export.failed.take()) {
+                    (_, Some(e)) => return Err(e),
+                    (r, None) => r.map_err(at)?,
+                };
+                export.commit()?;
+                result
+            }
+        };
         records.push((result, durations.get(i).copied()));
     }
     let files: Vec<String> = args.files.iter().map(|p| p.display().to_string()).collect();
@@ -92,6 +117,73 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         ShowFormat::Table => to_table(&report, &files),
     };
     emit(args.out.output.as_deref(), &text).context("evaluate")
+}
+
+/// The weighted signals of every axis, as rows in a file.
+struct Export {
+    series: Series,
+    /// Samples of each axis not yet in a row.
+    queues: Vec<std::collections::VecDeque<f64>>,
+    row: Vec<f64>,
+    /// The file's error, kept to report it with its path.
+    failed: Option<anyhow::Error>,
+}
+
+impl Export {
+    fn new(
+        path: &std::path::Path,
+        axes: &[AxisSpec],
+        channels: &[String],
+        fs: f64,
+    ) -> Result<Export> {
+        let named: Vec<(String, String)> = axes
+            .iter()
+            .map(|a| {
+                let unit = if a.weighting == Weighting::We {
+                    "rad/s^2"
+                } else {
+                    "m/s^2"
+                };
+                (
+                    format!("{}_{}", channels[a.channel], a.weighting.name()),
+                    unit.to_string(),
+                )
+            })
+            .collect();
+        Ok(Export {
+            series: Series::create(path, &named, fs, None)?,
+            queues: vec![Default::default(); axes.len()],
+            row: Vec::new(),
+            failed: None,
+        })
+    }
+
+    /// Takes a block of axis `axis` and writes every row now complete.
+    fn push(&mut self, axis: usize, x: &[f64]) -> Result<(), ExposureError> {
+        self.queues[axis].extend(x.iter().copied());
+        let n = self.queues.iter().map(|q| q.len()).min().unwrap_or(0);
+        if n == 0 {
+            return Ok(());
+        }
+        self.row.clear();
+        for _ in 0..n {
+            for q in &mut self.queues {
+                self.row.push(q.pop_front().unwrap_or(0.0));
+            }
+        }
+        match self.series.write(&self.row) {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                let message = e.to_string();
+                self.failed = Some(e);
+                Err(ExposureError::Io(message))
+            }
+        }
+    }
+
+    fn commit(self) -> Result<()> {
+        self.series.commit()
+    }
 }
 
 /// The default evaluation (ISO 2631-1 health, every axis the file's

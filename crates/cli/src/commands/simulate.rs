@@ -1,6 +1,6 @@
 //! `simulate`: the time-domain response to input accelerations.
 
-use anyhow::{Context as _, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use bodyvib_core::sim::convert::{InputKind, MotionBlock, ToMotion};
 use bodyvib_core::sim::profile::Profile;
 use bodyvib_core::sim::signal::{Generator, Kind, Psd};
@@ -12,10 +12,9 @@ use serde_json::json;
 
 use super::{in_model, load};
 use crate::args::{KindArg, ShowFormat, SimulateArgs, StartArg};
-use crate::output::{Streamed, emit, write_atomic};
+use crate::output::{Series, emit};
 use crate::progress::Progress;
 use crate::table::{Table, num};
-use bodyvib_exposure::record::write::{SeriesFormat, SeriesMeta, SeriesWriter};
 
 /// Where one input's acceleration comes from.
 enum Drive {
@@ -276,7 +275,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let channels = sim.channels().to_vec();
     let p = channels.len();
     let file = match &args.out.output {
-        Some(path) => Some(Series::create(path, &channels, fs, samples)?),
+        Some(path) => {
+            let named: Vec<(String, String)> = channels
+                .iter()
+                .map(|c| (c.name.clone(), c.unit.clone()))
+                .collect();
+            Some(Series::create(path, &named, fs, samples)?)
+        }
         None => None,
     };
     // Per channel: r.m.s. and peak; with --evaluate, the weighted quantities
@@ -714,9 +719,7 @@ impl Sink {
             e.metrics.push(weighted);
         }
         if let Some(f) = file {
-            f.writer
-                .write(rows)
-                .with_context(|| format!("{}: cannot write", f.guard.path().display()))?;
+            f.write(rows)?;
         }
         self.emitted += (rows.len() / p) as u64;
         Ok(())
@@ -833,70 +836,4 @@ fn to_table(
         out.push_str(&t.render());
     }
     out
-}
-
-/// An output file of rows being written: CSV, WAV or NPY by its extension,
-/// the binary ones with a JSON sidecar of names, units and rate.
-pub(crate) struct Series {
-    guard: Streamed,
-    writer: SeriesWriter<std::io::BufWriter<std::fs::File>>,
-    meta: SeriesMeta,
-}
-
-impl Series {
-    /// Starts `path` for `channels` at `fs`, refusing up front a length
-    /// (when known) that the format cannot hold.
-    pub(crate) fn create(
-        path: &std::path::Path,
-        channels: &[bodyvib_core::sim::Channel],
-        fs: f64,
-        samples: Option<u64>,
-    ) -> Result<Series> {
-        let format = SeriesFormat::of_path(path);
-        let named: Vec<(String, String)> = channels
-            .iter()
-            .map(|c| (c.name.clone(), c.unit.clone()))
-            .collect();
-        let ctx = || format!("{}: cannot write", path.display());
-        format
-            .check_capacity(samples.unwrap_or(0), named.len())
-            .with_context(ctx)?;
-        let (guard, file) = Streamed::create(path)?;
-        let writer = SeriesWriter::new(format, file, &named, fs).with_context(ctx)?;
-        Ok(Series {
-            guard,
-            writer,
-            meta: SeriesMeta {
-                format,
-                fs_hz: fs,
-                samples: 0,
-                channels: named,
-            },
-        })
-    }
-
-    /// Completes the file and, for WAV and NPY, writes the sidecar
-    /// `<stem>.json` beside it; neither appears unless both are whole.
-    pub(crate) fn commit(self) -> Result<()> {
-        let Series {
-            guard,
-            writer,
-            mut meta,
-        } = self;
-        let path = guard.path().to_path_buf();
-        meta.samples = writer.rows();
-        writer
-            .finish()
-            .with_context(|| format!("{}: cannot write", path.display()))?;
-        if meta.format == SeriesFormat::Csv {
-            return guard.commit();
-        }
-        let sidecar = path.with_extension("json");
-        guard.commit()?;
-        if let Err(e) = write_atomic(&sidecar, meta.to_json().as_bytes()) {
-            let _ = std::fs::remove_file(&path);
-            return Err(e).with_context(|| format!("{}: cannot write", sidecar.display()));
-        }
-        Ok(())
-    }
 }

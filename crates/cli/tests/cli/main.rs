@@ -10,6 +10,7 @@ mod bodies;
 mod errors;
 mod evaluate;
 mod example;
+mod export;
 mod figures;
 mod happy;
 mod simulate;
