@@ -174,6 +174,11 @@ pub struct SimulateArgs {
     pub sensitivity: Option<f64>,
     #[arg(long, value_enum, default_value_t = ShowFormat::Table)]
     pub format: ShowFormat,
+    /// A figure (.svg or .png) of the driven input and every output: their
+    /// accelerations over time, PSDs, and the transmissibility estimated
+    /// from the simulation (H1, with coherence) over the frequency response.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     /// Write the time series to FILE.csv (time_s, each output's _disp, _vel,
     /// _acc, each input's _force), whole or not at all.
     #[command(flatten)]

@@ -12,6 +12,7 @@ use serde_json::json;
 
 use super::{in_model, load};
 use crate::args::{KindArg, ShowFormat, SimulateArgs, StartArg};
+use crate::figures::simulation::Recorder;
 use crate::output::{Series, emit};
 use crate::progress::Progress;
 use crate::table::{Table, num};
@@ -119,6 +120,9 @@ struct Eval {
 const BLOCK: usize = 1 << 14;
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
+    if let Some(path) = &args.plot {
+        crate::figures::check_path(path)?;
+    }
     let (_, mut sys) = load(&args.model)?;
     if let Some(names) = &args.outputs {
         sys = in_model(&args.model, sys.select_outputs(names))?;
@@ -338,6 +342,10 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         weighted: Vec::new(),
         file,
         rows: Vec::new(),
+        recorder: args.plot.as_ref().and_then(|_| {
+            let j = drives.iter().position(|d| !matches!(d, Drive::Still))?;
+            Some(Recorder::new(&sys, j, fs, samples))
+        }),
     };
     let mut done: u64 = 0;
     loop {
@@ -456,8 +464,12 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         evals,
         mut weighted,
         file,
+        recorder,
         ..
     } = sink;
+    if let (Some(path), Some(r)) = (&args.plot, &recorder) {
+        crate::figures::write(path, &r.figure(&sys, &args.model))?;
+    }
     for mut e in evals {
         weighted.clear();
         e.filter.finish(&mut weighted);
@@ -666,12 +678,16 @@ struct Sink {
     weighted: Vec<f64>,
     file: Option<Series>,
     rows: Vec<f64>,
+    recorder: Option<Recorder>,
 }
 
 impl Sink {
     /// Feeds one block of every input through `sim` and takes the rows.
     fn run(&mut self, sim: &mut Simulator, inputs: &[InputBuf]) -> Result<()> {
         let drives: Vec<_> = inputs.iter().map(InputBuf::drive).collect();
+        if let Some(r) = &mut self.recorder {
+            r.push_input(inputs[r.input()].acceleration());
+        }
         let mut rows = std::mem::take(&mut self.rows);
         rows.clear();
         sim.process_motion(&drives, &mut rows)
@@ -699,6 +715,9 @@ impl Sink {
             &mut self.weighted,
             &mut self.file,
         );
+        if let Some(r) = &mut self.recorder {
+            r.push_rows(rows, p);
+        }
         for row in rows.chunks_exact(p) {
             for (s, v) in plain.iter_mut().zip(row) {
                 s.0 += v * v;

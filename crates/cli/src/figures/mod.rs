@@ -5,6 +5,7 @@ pub mod exposure;
 pub mod measured;
 pub mod modes;
 pub mod response;
+pub mod simulation;
 
 use std::path::Path;
 
@@ -12,6 +13,18 @@ use anyhow::{Context, Result, bail};
 use bodyvib_plot::Figure;
 
 use crate::output::write_atomic;
+
+/// Refuses, before any work, a figure path that is neither `.svg` nor `.png`.
+pub fn check_path(path: &Path) -> Result<()> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("svg" | "png") => Ok(()),
+        _ => bail!("{}: --plot writes .svg or .png files", path.display()),
+    }
+}
 
 /// Writes `fig` to `path`: `.svg` as is, `.png` rasterised at twice its size.
 pub fn write(path: &Path, fig: &Figure) -> Result<()> {

@@ -618,3 +618,46 @@ fn wav_limits_are_refused_up_front() {
     ]);
     run.error_with(&["a WAV file needs a whole sampling rate in Hz, not 999.5 Hz"]);
 }
+
+/// `simulate --plot`: time histories, PSDs, and the simulated
+/// transmissibility beside the frequency response, in one figure.
+#[test]
+fn plot_shows_simulation_beside_the_frequency_response() {
+    let dir = Dir::new();
+    let svg = dir.path().join("sim.svg");
+    let run = bodyvib(&[
+        "simulate",
+        "seated7-on-cushion",
+        "--random",
+        "1-20:0.05",
+        "--duration",
+        "120",
+        "--outputs",
+        "seat_vertical",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    run.ok();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") || text.starts_with("<?xml"));
+    for title in [
+        "input floor acceleration",
+        "input floor: PSD (Welch",
+        "seat_vertical / floor: transmissibility",
+        "seat_vertical / floor: coherence",
+        "from the simulation (H1)",
+        "frequency response",
+    ] {
+        assert!(text.contains(title), "no {title:?} in the figure");
+    }
+    let bad = dir.path().join("sim.pdf");
+    bodyvib(&[
+        "simulate",
+        "seated7",
+        "--sine",
+        "2:1",
+        "--plot",
+        bad.to_str().unwrap(),
+    ])
+    .error_with(&["sim.pdf: --plot writes .svg or .png files"]);
+}

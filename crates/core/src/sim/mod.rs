@@ -32,6 +32,7 @@ mod modal_form;
 pub mod model;
 pub mod profile;
 pub mod signal;
+pub mod spectra;
 
 use nalgebra::DMatrix;
 
