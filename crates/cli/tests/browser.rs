@@ -128,6 +128,21 @@ fn report_and_figures_render_in_a_browser() {
             p("exposure.svg"),
             vec!["evaluate", record.to_str().unwrap()],
         ),
+        (
+            p("simulation.svg"),
+            vec![
+                "simulate",
+                "ride-quarter-car",
+                "--road",
+                "C",
+                "--speed",
+                "20",
+                "--duration",
+                "30",
+                "--outputs",
+                "floor_vertical,suspension_travel,tyre_load",
+            ],
+        ),
     ];
     // A two-minute seat record: a 4 Hz sine, noise and a shock at 60 s.
     let mut csv = String::from("time_s,z\n");
