@@ -40,11 +40,7 @@ fn run(sys: &System, fs: f64, kind: InputKind, record: &[f64], start: Start) -> 
     let mut conv = ToMotion::new(kind, fs);
     let (mut block, mut out) = (MotionBlock::default(), Vec::new());
     let feed = |sim: &mut Simulator, block: &MotionBlock, out: &mut Vec<f64>| {
-        let drive = Drive::Motion {
-            displacement: &block.displacement,
-            velocity: &block.velocity,
-            acceleration: &block.acceleration,
-        };
+        let drive = block.as_drive();
         sim.process_motion(&[drive], out).unwrap();
     };
     for chunk in record.chunks(1000) {
@@ -341,11 +337,7 @@ fn chain_matches_an_independent_integrator() {
             conv.process(&record, &mut block);
             conv.finish(&mut block);
             let mut out = Vec::new();
-            let drive = Drive::Motion {
-                displacement: &block.displacement,
-                velocity: &block.velocity,
-                acceleration: &block.acceleration,
-            };
+            let drive = block.as_drive();
             sim.process_motion(&[drive], &mut out).unwrap();
             sim.finish(&mut out);
             let ch = Channels {

@@ -7,7 +7,7 @@
 use bodyvib_core::frf::{Excitation, frequency_response};
 use bodyvib_core::presets;
 use bodyvib_core::sim::convert::{InputKind, MotionBlock, ToMotion};
-use bodyvib_core::sim::{Drive, Options, Simulator};
+use bodyvib_core::sim::{Options, Simulator};
 use faer::c64;
 
 #[test]
@@ -78,11 +78,7 @@ fn deflections_in_the_time_response() {
     };
     let mut sim = Simulator::with_options(&sys, fs, &options).unwrap();
     let mut out = Vec::new();
-    let drive = Drive::Motion {
-        displacement: &m.displacement,
-        velocity: &m.velocity,
-        acceleration: &m.acceleration,
-    };
+    let drive = m.as_drive();
     sim.process_motion(&[drive], &mut out).unwrap();
     sim.finish(&mut out);
     let p = sim.channels().len();

@@ -8,7 +8,7 @@ use bodyvib_core::presets;
 use bodyvib_core::sim::convert::MotionBlock;
 use bodyvib_core::sim::profile::Profile;
 use bodyvib_core::sim::signal::Psd;
-use bodyvib_core::sim::{Drive, Options, Simulator};
+use bodyvib_core::sim::{Options, Simulator};
 
 #[test]
 fn an_hour_of_road_does_not_drift_and_matches_the_frequency_response() {
@@ -51,22 +51,14 @@ fn an_hour_of_road_does_not_drift_and_matches_the_frequency_response() {
         road.fill(n, &mut block);
         made += n;
         rows.clear();
-        let drive = Drive::Motion {
-            displacement: &block.displacement,
-            velocity: &block.velocity,
-            acceleration: &block.acceleration,
-        };
+        let drive = block.as_drive();
         sim.process_motion(&[drive], &mut rows).unwrap();
         take(&rows, &mut k);
     }
     block.clear();
     road.finish(&mut block);
     rows.clear();
-    let drive = Drive::Motion {
-        displacement: &block.displacement,
-        velocity: &block.velocity,
-        acceleration: &block.acceleration,
-    };
+    let drive = block.as_drive();
     sim.process_motion(&[drive], &mut rows).unwrap();
     sim.finish(&mut rows);
     take(&rows, &mut k);

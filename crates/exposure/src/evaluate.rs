@@ -264,6 +264,9 @@ pub fn evaluate(
     evaluate_with(source, axes, options, progress, &mut |_, _| Ok(()))
 }
 
+/// Takes each block of an axis's weighted signal: (axis index, samples).
+pub type WeightedSink<'a> = dyn FnMut(usize, &[f64]) -> Result<(), ExposureError> + 'a;
+
 /// As [`evaluate`], handing every block of each axis's frequency-weighted
 /// signal (m/s² or rad/s², before the factor k) to `weighted` as
 /// (axis index, samples), in order, as it is computed.
@@ -275,7 +278,7 @@ pub fn evaluate_with(
     axes: &[AxisSpec],
     options: &EvalOptions,
     progress: &mut dyn FnMut(u64, Option<u64>),
-    sink: &mut dyn FnMut(usize, &[f64]) -> Result<(), ExposureError>,
+    sink: &mut WeightedSink<'_>,
 ) -> Result<Vec<AxisResult>, ExposureError> {
     let fs = source.fs_hz();
     if !(options.tau_s.is_finite() && options.tau_s > 0.0) {

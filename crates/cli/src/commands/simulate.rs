@@ -88,11 +88,7 @@ impl InputBuf {
 
     fn drive(&self) -> bodyvib_core::sim::Drive<'_> {
         match &self.motion {
-            Some(m) => bodyvib_core::sim::Drive::Motion {
-                displacement: &m.displacement,
-                velocity: &m.velocity,
-                acceleration: &m.acceleration,
-            },
+            Some(m) => m.as_drive(),
             None => bodyvib_core::sim::Drive::Acceleration(&self.acc),
         }
     }

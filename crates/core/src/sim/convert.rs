@@ -64,6 +64,15 @@ impl MotionBlock {
     pub fn is_empty(&self) -> bool {
         self.acceleration.is_empty()
     }
+
+    /// The block as the simulator takes an input given whole.
+    pub fn as_drive(&self) -> super::Drive<'_> {
+        super::Drive::Motion {
+            displacement: &self.displacement,
+            velocity: &self.velocity,
+            acceleration: &self.acceleration,
+        }
+    }
 }
 
 /// Next value of the polynomial through the last `x.len()` (1–4) values.
@@ -228,6 +237,7 @@ impl ToMotion {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)]
 mod tests {
     use super::*;
 

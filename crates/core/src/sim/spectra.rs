@@ -178,7 +178,7 @@ impl Welch {
         let w2: f64 = self.window.iter().map(|w| w * w).sum();
         let bins = self.len / 2 + 1;
         let scale = |k: usize| {
-            let one_sided = if k == 0 || (self.len % 2 == 0 && k == bins - 1) {
+            let one_sided = if k == 0 || (self.len.is_multiple_of(2) && k == bins - 1) {
                 1.0
             } else {
                 2.0
