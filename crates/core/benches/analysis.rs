@@ -143,6 +143,39 @@ fn simulation(c: &mut Criterion) {
         let sim = Simulator::new(&sys, fs, ChannelChoice::default()).unwrap();
         b.iter(|| run(&sim))
     });
+    // A floor displacement record given whole: converted to its motion
+    // (differences), then simulated with the record's own u and u̇.
+    let d: Vec<f64> = a
+        .iter()
+        .map(|x| -x / (2.0 * std::f64::consts::PI * 4.0).powi(2))
+        .collect();
+    g.bench_function(
+        "displacement record given whole, head only (convert + run)",
+        |b| {
+            use bodyvib_core::sim::Options;
+            use bodyvib_core::sim::convert::{InputKind, MotionBlock, ToMotion};
+            let options = Options {
+                given_motion: vec![true],
+                ..Options::default()
+            };
+            let sim = Simulator::with_options(&head, fs, &options).unwrap();
+            b.iter(|| {
+                let mut sim = sim.clone();
+                let mut conv = ToMotion::new(InputKind::Displacement, fs);
+                let (mut m, mut out) = (MotionBlock::default(), Vec::with_capacity(n * 4));
+                for chunk in d.chunks(16384) {
+                    m.clear();
+                    conv.process(chunk, &mut m);
+                    sim.process_motion(&[m.as_drive()], &mut out).unwrap();
+                }
+                m.clear();
+                conv.finish(&mut m);
+                sim.process_motion(&[m.as_drive()], &mut out).unwrap();
+                sim.finish(&mut out);
+                out.len()
+            })
+        },
+    );
     g.finish();
 }
 
