@@ -65,7 +65,7 @@ pub fn assess(context: Context, records: Vec<(Vec<AxisResult>, Option<f64>)>) ->
                 .iter()
                 .map(|a| a.weighted.duration_s)
                 .fold(0.0, f64::max);
-            let a_v = total_value(axes.iter().map(|a| (a.k, a.weighted.rms)));
+            let a_v = total_value(axes.iter().map(|a| (a.k, a.weighted.a_w)));
             RecordReport {
                 axes,
                 duration_s,
@@ -90,7 +90,7 @@ pub fn assess(context: Context, records: Vec<(Vec<AxisResult>, Option<f64>)>) ->
     let a_v = energy(&|r| r.a_v);
     // On the seat, comfort uses k = 1 for every axis (8.2.2).
     let comfort_a_v = if context == Context::Health {
-        energy(&|r| total_value(r.axes.iter().map(|a| (1.0, a.weighted.rms))))
+        energy(&|r| total_value(r.axes.iter().map(|a| (1.0, a.weighted.a_w))))
     } else {
         a_v
     };
@@ -106,7 +106,7 @@ pub fn assess(context: Context, records: Vec<(Vec<AxisResult>, Option<f64>)>) ->
                     .map(|a| AxisDose {
                         axis: a.axis.clone(),
                         k: a.k,
-                        a_w: a.weighted.rms,
+                        a_w: a.weighted.a_w,
                         vdv: a.weighted.vdv,
                     })
                     .collect(),

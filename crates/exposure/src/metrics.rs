@@ -79,7 +79,7 @@ pub struct Summary {
     /// Integration time τ of the running r.m.s. (s).
     pub tau_s: f64,
     /// Weighted r.m.s. a_w.
-    pub rms: f64,
+    pub a_w: f64,
     /// Vibration dose value (m/s^1.75).
     pub vdv: f64,
     /// Motion sickness dose value (m/s^1.5), meaningful with Wf.
@@ -290,7 +290,7 @@ impl Metrics {
             samples: self.n,
             duration_s: duration,
             tau_s: self.tau,
-            rms,
+            a_w: rms,
             vdv,
             msdv: e2.sqrt(),
             mtvv,
@@ -390,7 +390,7 @@ mod tests {
         let s = m.summary();
         assert_eq!(s.samples, 1000);
         assert!((s.duration_s - 10.0).abs() < 1e-12);
-        assert!((s.rms - 2.0).abs() < 1e-12);
+        assert!((s.a_w - 2.0).abs() < 1e-12);
         assert!((s.vdv - (16.0f64 * 10.0).powf(0.25)).abs() < 1e-12);
         assert!((s.mtvv - 2.0).abs() < 1e-12);
         assert!((s.msdv - (4.0f64 * 10.0).sqrt()).abs() < 1e-12);
@@ -419,6 +419,6 @@ mod tests {
         m.push(&[1.0; 5]);
         let s = m.summary();
         assert!((s.mtvv - 0.5f64.sqrt()).abs() < 1e-12);
-        assert_eq!(Metrics::new(10.0, 1.0).summary().rms, 0.0);
+        assert_eq!(Metrics::new(10.0, 1.0).summary().a_w, 0.0);
     }
 }

@@ -20,8 +20,8 @@ fn vdv_of_a_sine() {
     let mut m = Metrics::new(fs, 1.0);
     m.push(&x);
     let s = m.summary();
-    assert!((s.rms - amp / 2f64.sqrt()).abs() < 1e-4 * amp);
-    let expected = 1.5f64.powf(0.25) * s.rms * secs.powf(0.25);
+    assert!((s.a_w - amp / 2f64.sqrt()).abs() < 1e-4 * amp);
+    let expected = 1.5f64.powf(0.25) * s.a_w * secs.powf(0.25);
     assert!(
         (s.vdv / expected - 1.0).abs() < 1e-4,
         "{} vs {expected}",
@@ -34,9 +34,9 @@ fn vdv_of_a_sine() {
     let wt = 2.0 * std::f64::consts::PI * f * 1.0;
     let ratio = (1.0 + wt.sin().abs() / wt).sqrt();
     assert!(
-        (s.mtvv / s.rms - ratio).abs() < 1e-3,
+        (s.mtvv / s.a_w - ratio).abs() < 1e-3,
         "{} vs {ratio}",
-        s.mtvv / s.rms
+        s.mtvv / s.a_w
     );
 }
 
@@ -53,13 +53,13 @@ fn vdv_of_gaussian_noise() {
     let mut m = Metrics::new(fs, 1.0);
     m.push(&x);
     let s = m.summary();
-    let expected = 3f64.powf(0.25) * s.rms * s.duration_s.powf(0.25);
+    let expected = 3f64.powf(0.25) * s.a_w * s.duration_s.powf(0.25);
     assert!(
         (s.vdv / expected - 1.0).abs() < 0.005,
         "{} vs {expected}",
         s.vdv
     );
-    assert!((s.rms / 0.8 - 1.0).abs() < 0.005);
+    assert!((s.a_w / 0.8 - 1.0).abs() < 0.005);
 }
 
 fn noise(seed: u64, n: usize, fs: f64) -> Vec<f64> {
@@ -110,7 +110,7 @@ fn streaming_equals_whole_record() {
         };
         let r = evaluate(&mut src, &axes, &options, &mut |_, _| {}).unwrap();
         let s = &r[0].weighted;
-        assert!((s.rms / rms - 1.0).abs() < 1e-12, "block {block}");
+        assert!((s.a_w / rms - 1.0).abs() < 1e-12, "block {block}");
         assert!((s.vdv / vdv - 1.0).abs() < 1e-12);
         assert!((s.mtvv / mtvv - 1.0).abs() < 1e-9);
         assert_eq!(s.peak, peak);
@@ -135,9 +135,9 @@ fn band_spectrum_adds_up() {
         .sum::<f64>()
         .sqrt();
     assert!(
-        (weighted / a.weighted.rms - 1.0).abs() < 0.02,
+        (weighted / a.weighted.a_w - 1.0).abs() < 0.02,
         "{weighted} vs {}",
-        a.weighted.rms
+        a.weighted.a_w
     );
     assert_eq!(a.spectrum.first().unwrap().nominal_hz, 0.1);
     assert_eq!(a.spectrum.last().unwrap().nominal_hz, 400.0);

@@ -53,8 +53,8 @@ proptest! {
         m.push(&x);
         let s = m.summary();
         let eps = 1e-9 * (1.0 + s.peak);
-        prop_assert!(s.peak + eps >= s.mtvv && s.peak + eps >= s.rms && s.peak + eps >= s.mtvv_exponential);
-        if s.rms > 1e-9 {
+        prop_assert!(s.peak + eps >= s.mtvv && s.peak + eps >= s.a_w && s.peak + eps >= s.mtvv_exponential);
+        if s.a_w > 1e-9 {
             prop_assert!(s.crest_factor >= 1.0 - 1e-12);
             prop_assert!(s.vdv_ratio >= 1.0 - 1e-9);
         }
@@ -63,7 +63,7 @@ proptest! {
         mc.push(&scaled);
         let t = mc.summary();
         let k = c.abs();
-        for (p, q) in [(t.rms, s.rms), (t.vdv, s.vdv), (t.mtvv, s.mtvv), (t.peak, s.peak), (t.msdv, s.msdv)] {
+        for (p, q) in [(t.a_w, s.a_w), (t.vdv, s.vdv), (t.mtvv, s.mtvv), (t.peak, s.peak), (t.msdv, s.msdv)] {
             prop_assert!((p - k * q).abs() <= 1e-9 * (1.0 + k * q));
         }
     }

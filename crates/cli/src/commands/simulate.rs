@@ -762,7 +762,7 @@ fn to_json(
             "name": c.name, "unit": c.unit, "rms": (s2 / n).sqrt(), "peak": peak,
         })).collect::<Vec<_>>(),
         "evaluation": summaries.iter().zip(predicted).map(|((name, w, s), p)| json!({
-            "signal": name, "weighting": w.name(), "a_w": s.rms, "vdv": s.vdv, "mtvv": s.mtvv,
+            "signal": name, "weighting": w.name(), "a_w": s.a_w, "vdv": s.vdv, "mtvv": s.mtvv,
             "crest_factor": s.crest_factor, "peak": s.peak, "a_w_predicted": p,
         })).collect::<Vec<_>>(),
     })
@@ -811,7 +811,7 @@ fn to_table(
         let input_aw = summaries
             .iter()
             .find(|s| s.0.starts_with("input "))
-            .map(|s| s.2.rms);
+            .map(|s| s.2.a_w);
         let mut t = Table::new(
             [
                 "signal",
@@ -832,14 +832,14 @@ fn to_table(
             t.push(vec![
                 name.clone(),
                 w.name().into(),
-                num(s.rms, 4),
+                num(s.a_w, 4),
                 num(s.vdv, 4),
                 num(s.mtvv, 4),
                 num(s.crest_factor, 3),
                 // A ratio only between like quantities (not a pitch over a translation).
                 input_aw
                     .filter(|a| *a > 0.0 && *w != Weighting::We)
-                    .map_or("-".into(), |a| format!("{} %", num(100.0 * s.rms / a, 4))),
+                    .map_or("-".into(), |a| format!("{} %", num(100.0 * s.a_w / a, 4))),
                 match (p, input_pred) {
                     (Some(p), Some(i)) if i > 0.0 && *w != Weighting::We => {
                         format!("{} %", num(100.0 * p / i, 4))

@@ -45,8 +45,8 @@ pub fn figure(title: &str, axes: &[(String, &AxisResult)]) -> Figure {
                 colour: 6,
             });
             time.series.push(Series {
-                label: format!("a_w {:.3} m/s²", a.weighted.rms),
-                points: vec![(0.0, a.weighted.rms), (end, a.weighted.rms)],
+                label: format!("a_w {:.3} m/s²", a.weighted.a_w),
+                points: vec![(0.0, a.weighted.a_w), (end, a.weighted.a_w)],
                 style: Style::Dashed,
                 colour: 2,
             });

@@ -18,6 +18,55 @@ pub const DEFAULT_TO_HZ: f64 = 20.0;
 /// Default number of points.
 pub const DEFAULT_POINTS: usize = 200;
 
+/// A checked list of frequencies (Hz, each finite and positive), or the
+/// reason it could not be made (which every analysis given it returns).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid(Result<Vec<f64>, AnalysisError>);
+
+impl Grid {
+    /// `points` log-spaced frequencies from `from_hz` to `to_hz` inclusive.
+    /// A grid that cannot be made is refused, with its reason, by the
+    /// analysis it is given to ([`Grid::try_log`] says so at once).
+    pub fn log(from_hz: f64, to_hz: f64, points: usize) -> Grid {
+        Grid(grid(from_hz, to_hz, points, Spacing::Log))
+    }
+
+    /// As [`Grid::log`], returning why a grid cannot be made.
+    ///
+    /// # Errors
+    /// [`AnalysisError::BadGrid`] for non-positive or non-finite ends, ends
+    /// in the wrong order, no points or more than the limit.
+    pub fn try_log(from_hz: f64, to_hz: f64, points: usize) -> Result<Grid, AnalysisError> {
+        let g = Grid::log(from_hz, to_hz, points);
+        g.checked().map(|_| g.clone())
+    }
+
+    /// `points` linearly spaced frequencies.
+    ///
+    /// # Errors
+    /// As [`Grid::try_log`].
+    pub fn linear(from_hz: f64, to_hz: f64, points: usize) -> Result<Grid, AnalysisError> {
+        grid(from_hz, to_hz, points, Spacing::Linear).map(|v| Grid(Ok(v)))
+    }
+
+    /// Given frequencies.
+    ///
+    /// # Errors
+    /// As [`check_list`].
+    pub fn of(frequencies_hz: Vec<f64>) -> Result<Grid, AnalysisError> {
+        check_list(&frequencies_hz)?;
+        Ok(Grid(Ok(frequencies_hz)))
+    }
+
+    /// The frequencies (Hz), or why there are none.
+    ///
+    /// # Errors
+    /// [`AnalysisError::BadGrid`] when the grid could not be made.
+    pub fn checked(&self) -> Result<&[f64], AnalysisError> {
+        self.0.as_deref().map_err(Clone::clone)
+    }
+}
+
 /// `points` frequencies from `from_hz` to `to_hz` inclusive.
 pub fn grid(
     from_hz: f64,

@@ -11,9 +11,14 @@
 pub mod batch;
 mod grid;
 mod lanes;
+pub mod peaks;
 pub(crate) mod plan;
 
-pub use grid::{DEFAULT_FROM_HZ, DEFAULT_POINTS, DEFAULT_TO_HZ, Spacing, check_list, grid};
+pub use grid::{DEFAULT_FROM_HZ, DEFAULT_POINTS, DEFAULT_TO_HZ, Grid, Spacing, check_list, grid};
+pub use peaks::Peak;
+
+/// Which inputs move (the name the library-first API uses: `Input::All`).
+pub type Input = Excitation;
 pub use plan::{Method, Plan, Point};
 /// Complex numbers of the responses (faer's `c64`, i.e. `num_complex::Complex<f64>`).
 pub type Complex = faer::c64;
@@ -100,6 +105,25 @@ impl FrequencyResponse {
         self.scaled_force(|w| c64::new(0.0, w))
     }
 
+    /// The apparent mass's peak inside the grid (kg; interpolated, see
+    /// [`peaks`]), or `None` when it is largest at an end of the grid.
+    pub fn apparent_mass_peak(&self) -> Option<Peak> {
+        let m: Vec<f64> = self.apparent_mass().iter().map(|v| v.norm()).collect();
+        peaks::peak(&self.frequency_hz, &m)
+    }
+
+    /// Each output's transmissibility peak inside the grid, by name (outputs
+    /// largest at an end of the grid are left out).
+    pub fn peaks(&self) -> Vec<(String, Peak)> {
+        self.outputs
+            .iter()
+            .filter_map(|o| {
+                let m: Vec<f64> = o.values.iter().map(|v| v.norm()).collect();
+                peaks::peak(&self.frequency_hz, &m).map(|p| (o.name.clone(), p))
+            })
+            .collect()
+    }
+
     fn scaled_force(&self, divisor: impl Fn(f64) -> c64) -> Vec<c64> {
         self.force
             .iter()
@@ -131,6 +155,21 @@ pub fn excitation_vector(
             e[j] = 1.0;
             Ok((e, name.clone()))
         }
+    }
+}
+
+impl System {
+    /// The frequency response to `excitation` over `grid`; see
+    /// [`frequency_response`].
+    ///
+    /// # Errors
+    /// As [`frequency_response`], and the reason a [`Grid`] could not be made.
+    pub fn frequency_response(
+        &self,
+        excitation: &Excitation,
+        grid: &Grid,
+    ) -> Result<FrequencyResponse, AnalysisError> {
+        frequency_response(self, excitation, grid.checked()?)
     }
 }
 

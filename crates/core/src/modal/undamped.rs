@@ -61,6 +61,23 @@ pub struct Modes {
     pub residual: f64,
 }
 
+impl Modes {
+    /// The elastic modes (neither rigid-body nor unstable), ascending.
+    pub fn elastic(&self) -> impl Iterator<Item = &Mode> {
+        self.modes.iter().filter(|m| m.kind == ModeKind::Elastic)
+    }
+}
+
+impl System {
+    /// The undamped modes; see [`undamped_modes`].
+    ///
+    /// # Errors
+    /// As [`undamped_modes`].
+    pub fn undamped_modes(&self) -> Result<Modes, AnalysisError> {
+        undamped_modes(self)
+    }
+}
+
 /// Cholesky factor of the (already checked) mass matrix.
 pub(crate) fn mass_factor(sys: &System) -> Result<Llt<f64>, AnalysisError> {
     sys.mass

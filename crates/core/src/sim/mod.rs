@@ -31,12 +31,14 @@ mod kernel_avx;
 mod modal_form;
 pub mod model;
 pub mod profile;
+mod response;
 pub mod signal;
 pub mod spectra;
 
 use nalgebra::DMatrix;
 
-pub use model::{Channel, ChannelChoice};
+pub use model::{Channel, ChannelChoice, Quantity};
+pub use response::{MAX_VALUES, TimeResponse};
 
 /// How the model starts.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -137,6 +139,34 @@ pub enum SimError {
         first: usize,
         /// A different length.
         other: usize,
+    },
+    /// An input name the model does not have, or one named twice.
+    #[error("no input `{name}` to drive, or named twice (inputs: {})", available.join(", "))]
+    UnknownInput {
+        /// The name given.
+        name: String,
+        /// The model's inputs.
+        available: Vec<String>,
+    },
+    /// No such channel in a time response.
+    #[error("no {quantity} channel of `{name}` (those there are: {})", available.join(", "))]
+    NoChannel {
+        /// The output, coordinate or input asked for.
+        name: String,
+        /// What was asked for.
+        quantity: Quantity,
+        /// What there is of that quantity.
+        available: Vec<String>,
+    },
+    /// More values than an in-memory response may hold.
+    #[error(
+        "{values} values are more than a response kept in memory may hold ({limit}): stream it with Simulator"
+    )]
+    TooLong {
+        /// Samples × channels.
+        values: u64,
+        /// The limit.
+        limit: u64,
     },
     /// An input given as accelerations where the simulator was built for its
     /// whole motion, or the other way round.

@@ -34,13 +34,50 @@ use crate::frf::plan::quasi_static;
 use crate::modal::mass_factor;
 use crate::system::System;
 
+/// What a channel holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// Displacement (m or rad).
+    Displacement,
+    /// Velocity (m/s or rad/s).
+    Velocity,
+    /// Acceleration (m/s² or rad/s²).
+    Acceleration,
+    /// Force of an input on the body (N, or N·m for a rotation).
+    Force,
+}
+
 /// One reported quantity.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Channel {
     /// Column name, e.g. `head_vertical_acc` or `seat_force`.
     pub name: String,
     /// Unit, e.g. `m/s^2`, `N`.
     pub unit: String,
+    /// The output, coordinate or input it belongs to.
+    pub of: String,
+    /// What it holds.
+    pub quantity: Quantity,
+}
+
+impl std::fmt::Display for Quantity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Quantity::Displacement => "displacement",
+            Quantity::Velocity => "velocity",
+            Quantity::Acceleration => "acceleration",
+            Quantity::Force => "force",
+        })
+    }
+}
+
+fn quantity_of(suffix: &str) -> Quantity {
+    match suffix {
+        "disp" => Quantity::Displacement,
+        "vel" => Quantity::Velocity,
+        _ => Quantity::Acceleration,
+    }
 }
 
 /// Which channels to report.
@@ -287,6 +324,8 @@ fn full_form(sys: &System, choice: ChannelChoice) -> Result<Full, AnalysisError>
             channels.push(Channel {
                 name: format!("{}_{suffix}", o.name),
                 unit: unit_of(&o.unit, suffix),
+                of: o.name.clone(),
+                quantity: quantity_of(suffix),
             });
         }
     }
@@ -307,6 +346,8 @@ fn full_form(sys: &System, choice: ChannelChoice) -> Result<Full, AnalysisError>
             } else {
                 "N".into()
             },
+            of: input.name.clone(),
+            quantity: Quantity::Force,
         });
     }
     if choice.coordinates {
@@ -325,6 +366,8 @@ fn full_form(sys: &System, choice: ChannelChoice) -> Result<Full, AnalysisError>
                 channels.push(Channel {
                     name: format!("{}_{suffix}", c.name),
                     unit: unit_of(&c.unit, suffix),
+                    of: c.name.clone(),
+                    quantity: quantity_of(suffix),
                 });
             }
         }
