@@ -64,4 +64,14 @@ pub enum ExposureError {
     /// Something about the evaluation set-up.
     #[error("{0}")]
     Setup(String),
+    /// An axis the context does not weight.
+    #[error("the {context} context has no axis {axis} (it has {})", available.join(", "))]
+    AxisNotInContext {
+        /// The axis asked for.
+        axis: &'static str,
+        /// The context.
+        context: &'static str,
+        /// Its axes.
+        available: Vec<&'static str>,
+    },
 }

@@ -18,6 +18,7 @@ pub mod evaluate;
 pub mod guidance;
 pub mod metrics;
 pub mod record;
+pub mod signal;
 pub mod spectrum;
 pub mod trace;
 pub mod weighting;

@@ -142,3 +142,52 @@ fn band_spectrum_adds_up() {
     assert_eq!(a.spectrum.first().unwrap().nominal_hz, 0.1);
     assert_eq!(a.spectrum.last().unwrap().nominal_hz, 400.0);
 }
+
+/// `evaluate_signal`: one signal in memory as an axis of a context, the same
+/// as a record of it; and its refusals.
+#[test]
+fn evaluate_signal_equals_the_record_path_and_refuses_what_it_cannot_weight() {
+    use bodyvib_exposure::context::Context;
+    use bodyvib_exposure::evaluate::{AxisSpec, EvalOptions, evaluate};
+    use bodyvib_exposure::record::MemorySource;
+    use bodyvib_exposure::signal::{Axis, evaluate_signal};
+    use bodyvib_exposure::{ExposureError, Weighting};
+    let fs = 500.0;
+    let x: Vec<f64> = (0..20_000)
+        .map(|k| (k as f64 * 0.07).sin() + 0.2 * (k as f64 * 0.31).cos())
+        .collect();
+    let z = evaluate_signal(fs, &x, Axis::X, Context::Health).unwrap();
+    assert_eq!((z.weighting, z.k), (Weighting::Wd, 1.4));
+    let mut src = MemorySource::new(fs, vec![("a".into(), x.clone())]).unwrap();
+    let spec = AxisSpec {
+        channel: 0,
+        axis: "x".into(),
+        weighting: Weighting::Wd,
+        k: 1.4,
+    };
+    let options = EvalOptions {
+        spectrum: false,
+        ..EvalOptions::default()
+    };
+    let r = evaluate(&mut src, &[spec], &options, &mut |_, _| {}).unwrap();
+    assert_eq!(r[0].weighted, z.weighted);
+    let e = evaluate_signal(fs, &x, Axis::Rx, Context::Health).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "the health context has no axis rx (it has x, y, z)"
+    );
+    assert!(matches!(
+        evaluate_signal(fs, &[], Axis::Z, Context::Health),
+        Err(ExposureError::Empty)
+    ));
+    let e = evaluate_signal(fs, &[0.0, f64::NAN], Axis::Z, Context::Health).unwrap_err();
+    assert!(
+        matches!(e, ExposureError::NotFinite { sample: 1, .. }),
+        "{e}"
+    );
+    let e = evaluate_signal(-1.0, &x, Axis::Z, Context::Health).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "sampling rate -1 Hz is not positive and finite"
+    );
+}

@@ -610,7 +610,7 @@ fn road(args: &SimulateArgs, fs: f64, psd_out: &mut Option<Psd>) -> Result<Optio
 }
 
 /// a_w of `signal` (an input, or `<output>_acc`) from the frequency
-/// response: (∫ G |H|² |W|² df)^½ over the PSD's band.
+/// response and the input PSD (`bodyvib_ride::predict`).
 fn predict(
     sys: &bodyvib_core::System,
     j: usize,
@@ -618,28 +618,13 @@ fn predict(
     w: Weighting,
     psd: &Psd,
 ) -> Option<f64> {
-    use bodyvib_core::frf::{Excitation, Spacing, frequency_response, grid};
-    let freqs = grid(psd.bottom_hz(), psd.top_hz(), 4000, Spacing::Log).ok()?;
-    let input = &sys.inputs[j];
-    let gains: Vec<f64> = if signal == format!("input {}", input.name) {
-        vec![1.0; freqs.len()]
+    let input = &sys.inputs[j].name;
+    let output = if signal == format!("input {input}") {
+        None
     } else {
-        let output = signal.strip_suffix("_acc")?;
-        let r = frequency_response(sys, &Excitation::Input(input.name.clone()), &freqs).ok()?;
-        let o = r.outputs.iter().find(|o| o.name == output)?;
-        o.values.iter().map(|v| v.norm_sqr()).collect()
+        Some(signal.strip_suffix("_acc")?)
     };
-    let y: Vec<f64> = freqs
-        .iter()
-        .zip(&gains)
-        .map(|(&f, h2)| psd.at(f) * h2 * w.response(f).norm_sqr())
-        .collect();
-    let integral: f64 = freqs
-        .windows(2)
-        .zip(y.windows(2))
-        .map(|(f, y)| 0.5 * (y[0] + y[1]) * (f[1] - f[0]))
-        .sum();
-    Some(integral.sqrt())
+    bodyvib_ride::predict::predicted_a_w(sys, input, output, w, psd).ok()
 }
 
 /// A PSD file: CSV with a header and `f_hz,psd` rows.

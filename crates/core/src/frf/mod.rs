@@ -166,10 +166,10 @@ impl System {
     /// As [`frequency_response`], and the reason a [`Grid`] could not be made.
     pub fn frequency_response(
         &self,
-        excitation: &Excitation,
+        excitation: Excitation,
         grid: &Grid,
     ) -> Result<FrequencyResponse, AnalysisError> {
-        frequency_response(self, excitation, grid.checked()?)
+        frequency_response(self, &excitation, grid.checked()?)
     }
 }
 

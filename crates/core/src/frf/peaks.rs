@@ -42,13 +42,14 @@ pub fn peak(frequency_hz: &[f64], magnitude: &[f64]) -> Option<Peak> {
     if n < 3 {
         return None;
     }
-    let (i, m) = magnitude[..n]
-        .iter()
-        .copied()
-        .enumerate()
-        .fold((0, f64::NEG_INFINITY), |best, (i, m)| {
-            if m > best.1 { (i, m) } else { best }
-        });
+    let (i, m) =
+        magnitude[..n]
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |best, (i, m)| {
+                if m > best.1 { (i, m) } else { best }
+            });
     if i == 0 || i + 1 >= n || !m.is_finite() {
         return None;
     }
