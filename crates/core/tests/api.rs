@@ -124,6 +124,6 @@ fn the_peak_finder_refines_between_grid_points() {
     );
     assert!((p.grid_magnitude / mp - 1.0).abs() > (p.magnitude / mp - 1.0).abs());
     // A curve largest at an end has no peak.
-    assert!(peak(f, &f.to_vec()).is_none());
+    assert!(peak(f, f).is_none());
     assert!(peak(&f[..2], &m[..2]).is_none());
 }

@@ -103,24 +103,33 @@ fn dispatch(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
     {
         use super::lanes::{Avx2, Avx512};
         #[target_feature(enable = "avx512f,fma")]
-        fn avx512(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
+        fn avx512(
+            _: bodyvib_simd::Avx512F,
+            sys: &ForceSystem,
+            w: &[f64],
+            f: &mut [c64],
+            bad: &mut [bool],
+        ) {
             sized::<Avx512>(sys, w, f, bad)
         }
         #[target_feature(enable = "avx2,fma")]
-        fn avx2(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
+        fn avx2(
+            _: bodyvib_simd::Avx2Fma,
+            sys: &ForceSystem,
+            w: &[f64],
+            f: &mut [c64],
+            bad: &mut [bool],
+        ) {
             sized::<Avx2>(sys, w, f, bad)
         }
-        if std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX-512F and FMA, checked just above.
-            unsafe { avx512(sys, w, f, bad) };
+        if let Some(t) = bodyvib_simd::Avx512F::detect() {
+            // SAFETY: `t` proves AVX-512F and FMA, all `avx512` enables.
+            unsafe { avx512(t, sys, w, f, bad) };
             return;
         }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX2 and FMA, checked just above.
-            unsafe { avx2(sys, w, f, bad) };
+        if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
+            // SAFETY: `t` proves AVX2 and FMA, all `avx2` enables.
+            unsafe { avx2(t, sys, w, f, bad) };
             return;
         }
     }
@@ -386,25 +395,33 @@ mod tests {
             #[cfg(target_arch = "x86_64")]
             {
                 use super::super::lanes::{Avx2, Avx512};
-                if std::arch::is_x86_feature_detected!("avx2")
-                    && std::arch::is_x86_feature_detected!("fma")
-                {
+                if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
                     #[target_feature(enable = "avx2,fma")]
-                    fn run(sys: &ForceSystem, w: &[f64], f: &mut [c64], b: &mut [bool]) {
+                    fn run(
+                        _: bodyvib_simd::Avx2Fma,
+                        sys: &ForceSystem,
+                        w: &[f64],
+                        f: &mut [c64],
+                        b: &mut [bool],
+                    ) {
                         sized::<Avx2>(sys, w, f, b)
                     }
-                    // SAFETY: the processor has AVX2 and FMA, checked just above.
-                    check::<Avx2>(&sys, |w, f, b| unsafe { run(&sys, w, f, b) });
+                    // SAFETY: `t` proves AVX2 and FMA, all `run` enables.
+                    check::<Avx2>(&sys, |w, f, b| unsafe { run(t, &sys, w, f, b) });
                 }
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("fma")
-                {
+                if let Some(t) = bodyvib_simd::Avx512F::detect() {
                     #[target_feature(enable = "avx512f,fma")]
-                    fn run(sys: &ForceSystem, w: &[f64], f: &mut [c64], b: &mut [bool]) {
+                    fn run(
+                        _: bodyvib_simd::Avx512F,
+                        sys: &ForceSystem,
+                        w: &[f64],
+                        f: &mut [c64],
+                        b: &mut [bool],
+                    ) {
                         sized::<Avx512>(sys, w, f, b)
                     }
-                    // SAFETY: the processor has AVX-512F and FMA, checked just above.
-                    check::<Avx512>(&sys, |w, f, b| unsafe { run(&sys, w, f, b) });
+                    // SAFETY: `t` proves AVX-512F and FMA, all `run` enables.
+                    check::<Avx512>(&sys, |w, f, b| unsafe { run(t, &sys, w, f, b) });
                 }
             }
             // And through the public entry, larger than MAX_N included.

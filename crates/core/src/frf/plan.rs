@@ -303,12 +303,12 @@ impl Plan {
         #[cfg(target_arch = "x86_64")]
         {
             #[target_feature(enable = "avx2")]
-            fn avx2(plan: &Plan, freqs: &[f64], chunk: &mut Chunk) {
+            fn avx2(_: bodyvib_simd::Avx2Fma, plan: &Plan, freqs: &[f64], chunk: &mut Chunk) {
                 plan.modal_chunk(freqs, chunk)
             }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the processor supports AVX2, checked just above.
-                unsafe { avx2(self, freqs, chunk) };
+            if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
+                // SAFETY: `t` proves AVX2 (and FMA), all `avx2` enables.
+                unsafe { avx2(t, self, freqs, chunk) };
                 return;
             }
         }

@@ -43,25 +43,39 @@ pub(super) fn advance(
     #[cfg(target_arch = "x86_64")]
     {
         #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-        fn wider(u: &Update, a_prev: &[f64], abuf: &[f64], n: usize, x: &[f64], z: &mut [f64]) {
+        fn wider(
+            _: bodyvib_simd::Avx512Vl,
+            u: &Update,
+            a_prev: &[f64],
+            abuf: &[f64],
+            n: usize,
+            x: &[f64],
+            z: &mut [f64],
+        ) {
             body::<true>(u, a_prev, abuf, n, x, z)
         }
-        if std::arch::is_x86_feature_detected!("avx512vl")
-            && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX-512VL (and so AVX-512F and
-            // AVX2) and FMA, checked just above.
-            unsafe { wider(u, a_prev, abuf, n, state, zbuf) };
+        if let Some(t) = bodyvib_simd::Avx512Vl::detect() {
+            // SAFETY: `t` proves AVX-512F, AVX-512VL, AVX2 and FMA, all
+            // `wider` enables.
+            unsafe { wider(t, u, a_prev, abuf, n, state, zbuf) };
             finish(u, a_prev, abuf, n, state, zbuf);
             return;
         }
         #[target_feature(enable = "avx2,fma")]
-        fn wide(u: &Update, a_prev: &[f64], abuf: &[f64], n: usize, x: &[f64], z: &mut [f64]) {
+        fn wide(
+            _: bodyvib_simd::Avx2Fma,
+            u: &Update,
+            a_prev: &[f64],
+            abuf: &[f64],
+            n: usize,
+            x: &[f64],
+            z: &mut [f64],
+        ) {
             body::<true>(u, a_prev, abuf, n, x, z)
         }
-        if avx2_fma() {
-            // SAFETY: the processor has AVX2 and FMA, checked just above.
-            unsafe { wide(u, a_prev, abuf, n, state, zbuf) };
+        if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
+            // SAFETY: `t` proves AVX2 and FMA, all `wide` enables.
+            unsafe { wide(t, u, a_prev, abuf, n, state, zbuf) };
             finish(u, a_prev, abuf, n, state, zbuf);
             return;
         }
@@ -74,12 +88,6 @@ fn finish(u: &Update, a_prev: &mut [f64], abuf: &[f64], n: usize, state: &mut [f
     let (s, m) = (u.size, u.m);
     state.copy_from_slice(&z[(n - 1) * s..n * s]);
     a_prev.copy_from_slice(&abuf[(n - 1) * m..n * m]);
-}
-
-/// The processor has AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-fn avx2_fma() -> bool {
-    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
 }
 
 #[inline(always)]
@@ -290,16 +298,16 @@ pub(super) struct Rows<'a> {
 
 pub(super) fn outputs(r: &Rows, z: &[f64], abuf: &[f64], k: usize, out: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        // SAFETY: the processor has AVX-512F, checked just above.
-        if unsafe { super::kernel_avx::outputs512(r, z, abuf, k, out) } {
+    if let Some(t) = bodyvib_simd::Avx512F::detect() {
+        // SAFETY: `t` proves AVX-512F, all `outputs512` needs.
+        if unsafe { super::kernel_avx::outputs512(t, r, z, abuf, k, out) } {
             return;
         }
     }
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
-        // SAFETY: the processor has AVX2 and FMA, checked just above.
-        if unsafe { super::kernel_avx::outputs(r, z, abuf, k, out) } {
+    if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
+        // SAFETY: `t` proves AVX2 and FMA, all `outputs` needs.
+        if unsafe { super::kernel_avx::outputs(t, r, z, abuf, k, out) } {
             return;
         }
     }

@@ -17,10 +17,18 @@ use super::kernel::Rows;
 /// (and writes nothing) when the state size is not one compiled for.
 ///
 /// # Safety
-/// The processor must have AVX2 and FMA.
+/// The processor must have AVX2 and FMA, which `_t` proves: calling this
+/// with a token is sound.
 #[target_feature(enable = "avx2,fma")]
-pub(super) unsafe fn outputs(r: &Rows, z: &[f64], abuf: &[f64], k: usize, out: &mut [f64]) -> bool {
-    // SAFETY (all arms): the caller guarantees the features.
+pub(super) unsafe fn outputs(
+    _t: bodyvib_simd::Avx2Fma,
+    r: &Rows,
+    z: &[f64],
+    abuf: &[f64],
+    k: usize,
+    out: &mut [f64],
+) -> bool {
+    // SAFETY (all arms): `_t` proves AVX2 and FMA, all `rows` enables.
     unsafe {
         match r.size {
             4 => rows::<1>(r, z, abuf, k, out),
@@ -99,20 +107,24 @@ unsafe fn rows<const Q: usize>(r: &Rows, z: &[f64], abuf: &[f64], k: usize, out:
 /// when the state size is not one compiled for.
 ///
 /// # Safety
-/// The processor must have AVX-512F.
+/// The processor must have AVX-512F, which `_t` proves: calling this with a
+/// token is sound.
 #[target_feature(enable = "avx512f")]
 pub(super) unsafe fn outputs512(
+    _t: bodyvib_simd::Avx512F,
     r: &Rows,
     z: &[f64],
     abuf: &[f64],
     k: usize,
     out: &mut [f64],
 ) -> bool {
-    if r.p <= 4 && std::arch::is_x86_feature_detected!("avx512vl") {
-        // SAFETY: AVX-512VL checked just above (and with it 32 ymm registers).
-        return unsafe { outputs256(r, z, abuf, k, out) };
+    if r.p <= 4
+        && let Some(vl) = bodyvib_simd::Avx512Vl::detect()
+    {
+        // SAFETY: `vl` proves AVX-512VL (and with it 32 ymm registers).
+        return unsafe { outputs256(vl, r, z, abuf, k, out) };
     }
-    // SAFETY (all arms): the caller guarantees the feature.
+    // SAFETY (all arms): `_t` proves AVX-512F, all `cols512` enables.
     unsafe {
         match r.size {
             4 => cols512::<4>(r, r.c8, r.d8, z, abuf, k, out),
@@ -186,10 +198,18 @@ unsafe fn cols512<const S: usize>(
 /// registers hold every column of C). `c8`'s first four lanes are C.
 ///
 /// # Safety
-/// The processor must have AVX-512F and AVX-512VL.
+/// The processor must have AVX-512F, AVX-512VL, AVX2 and FMA, which `_t`
+/// proves.
 #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-unsafe fn outputs256(r: &Rows, z: &[f64], abuf: &[f64], k: usize, out: &mut [f64]) -> bool {
-    // SAFETY (all arms): the caller guarantees the features.
+unsafe fn outputs256(
+    _t: bodyvib_simd::Avx512Vl,
+    r: &Rows,
+    z: &[f64],
+    abuf: &[f64],
+    k: usize,
+    out: &mut [f64],
+) -> bool {
+    // SAFETY (all arms): `_t` proves every feature `cols256` enables.
     unsafe {
         match r.size {
             4 => cols256::<4>(r, z, abuf, k, out),

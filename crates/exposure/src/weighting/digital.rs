@@ -287,6 +287,7 @@ fn run_cascade(
     {
         #[target_feature(enable = "avx2,fma")]
         fn fused(
+            _: bodyvib_simd::Avx2Fma,
             c: &Cascade,
             state: &mut [[f64; 4]; MAX_SECTIONS],
             hist: &mut [f64; 4],
@@ -296,10 +297,9 @@ fn run_cascade(
         ) {
             body::<true>(c, state, hist, count, input, out)
         }
-        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
-        {
-            // SAFETY: the processor has AVX2 and FMA, checked just above.
-            unsafe { fused(c, state, hist, count, input, out) };
+        if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
+            // SAFETY: `t` proves AVX2 and FMA, all `fused` enables.
+            unsafe { fused(t, c, state, hist, count, input, out) };
             return;
         }
     }
