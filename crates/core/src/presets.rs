@@ -17,39 +17,39 @@ pub struct Preset {
 pub const PRESETS: &[Preset] = &[
     Preset {
         name: "seated7",
-        text: include_str!("../../../models/seated7.toml"),
+        text: include_str!("../models/seated7.toml"),
     },
     Preset {
         name: "seated7-table6",
-        text: include_str!("../../../models/seated7-table6.toml"),
+        text: include_str!("../models/seated7-table6.toml"),
     },
     Preset {
         name: "seated7-multibody",
-        text: include_str!("../../../models/seated7-multibody.toml"),
+        text: include_str!("../models/seated7-multibody.toml"),
     },
     Preset {
         name: "seated-upright",
-        text: include_str!("../../../models/seated-upright.toml"),
+        text: include_str!("../models/seated-upright.toml"),
     },
     Preset {
         name: "boileau-rakheja-1998",
-        text: include_str!("../../../models/boileau-rakheja-1998.toml"),
+        text: include_str!("../models/boileau-rakheja-1998.toml"),
     },
     Preset {
         name: "seated7-on-cushion",
-        text: include_str!("../../../models/seated7-on-cushion.toml"),
+        text: include_str!("../models/seated7-on-cushion.toml"),
     },
     Preset {
         name: "seated7-on-rigid-seat",
-        text: include_str!("../../../models/seated7-on-rigid-seat.toml"),
+        text: include_str!("../models/seated7-on-rigid-seat.toml"),
     },
     Preset {
         name: "seated7-on-suspension-seat",
-        text: include_str!("../../../models/seated7-on-suspension-seat.toml"),
+        text: include_str!("../models/seated7-on-suspension-seat.toml"),
     },
     Preset {
         name: "ride-quarter-car",
-        text: include_str!("../../../models/ride-quarter-car.toml"),
+        text: include_str!("../models/ride-quarter-car.toml"),
     },
 ];
 

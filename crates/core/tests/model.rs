@@ -82,7 +82,7 @@ fn output_units_are_stated_or_inferred() {
 fn presets_parse_and_their_files_are_the_embedded_ones() {
     for p in bodyvib_core::presets::PRESETS {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join(format!("../../models/{}.toml", p.name));
+            .join(format!("models/{}.toml", p.name));
         let from_file = Model::from_path(&path).unwrap().assemble().unwrap();
         let embedded = p.model().unwrap().assemble().unwrap();
         assert_eq!(from_file.mass, embedded.mass, "{}", p.name);
