@@ -12,6 +12,7 @@ mod evaluate;
 mod example;
 mod export;
 mod figures;
+mod golden;
 mod happy;
 mod simulate;
 mod sweep;
