@@ -124,7 +124,9 @@ fn to_json(r: &FrequencyResponse) -> Value {
     let mut curves = curves(r).into_iter();
     let pair = |values: Vec<C64>| {
         let (magnitude, phase) = polar(&values);
-        json!({"magnitude": magnitude, "phase_deg": phase})
+        let re: Vec<f64> = values.iter().map(|z| z.re).collect();
+        let im: Vec<f64> = values.iter().map(|z| z.im).collect();
+        json!({"magnitude": magnitude, "phase_deg": phase, "re": re, "im": im})
     };
     let apparent = pair(curves.next().map(|c| c.1).unwrap_or_default());
     let impedance = pair(curves.next().map(|c| c.1).unwrap_or_default());
@@ -150,26 +152,28 @@ fn to_json(r: &FrequencyResponse) -> Value {
             "impedance": r.force_units().impedance,
         },
         "method": format!("{:?}", r.method).to_lowercase(),
-        "peaks": peaks(r)
+        "peaks": r
+            .peaks()
             .into_iter()
-            .map(|(name, f, m)| (name, json!({"frequency_hz": f, "magnitude": m})))
+            .map(|(name, p)| {
+                let refined = json!({"frequency_hz": p.frequency_hz, "magnitude": p.magnitude});
+                let v = json!({
+                    "frequency_hz": p.grid_frequency_hz,
+                    "magnitude": p.grid_magnitude,
+                    "refined": refined,
+                });
+                (name, v)
+            })
             .collect::<serde_json::Map<String, Value>>(),
     })
 }
 
-/// Each transmissibility's largest magnitude on the grid, and where (a
-/// seat's resonance, read off its seat-pan output), when it lies inside the
-/// grid rather than at an end.
+/// Each transmissibility's peak on the grid (`frf::peaks`), when it lies
+/// inside the grid rather than at an end: (name, frequency, magnitude).
 fn peaks(r: &FrequencyResponse) -> Vec<(String, f64, f64)> {
-    r.outputs
-        .iter()
-        .filter_map(|o| {
-            let (i, m) = o.values.iter().map(|v| v.norm()).enumerate().fold(
-                (0, f64::MIN),
-                |best, (i, m)| if m > best.1 { (i, m) } else { best },
-            );
-            (i > 0 && i + 1 < o.values.len()).then(|| (o.name.clone(), r.frequency_hz[i], m))
-        })
+    r.peaks()
+        .into_iter()
+        .map(|(name, p)| (name, p.grid_frequency_hz, p.grid_magnitude))
         .collect()
 }
 
