@@ -9,6 +9,12 @@ mod compose;
 
 impl Model {
     /// Assembles M, C, K and the input terms with the file's parameter values.
+    ///
+    /// # Errors
+    /// [`ModelError`] for a parameter that cannot be evaluated, an
+    /// expression that is not linear in the motions, a mass matrix that is
+    /// not positive definite, and the other checks of
+    /// `docs/model-format.md`, each located in its file.
     pub fn assemble(&self) -> Result<System, ModelError> {
         self.assemble_with(&self.parameter_values()?)
     }
@@ -16,6 +22,9 @@ impl Model {
     /// Assembles with given parameter values (e.g. from
     /// [`Model::parameter_values_scaled`]); attached models take theirs from
     /// their own file and the host's `[[attach]] parameters`.
+    ///
+    /// # Errors
+    /// As [`Model::assemble`].
     pub fn assemble_with(&self, values: &ParameterValues) -> Result<System, ModelError> {
         let sys = self.assemble_raw(values)?;
         self.check_mass(&sys)?;

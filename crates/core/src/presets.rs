@@ -55,6 +55,9 @@ pub const PRESETS: &[Preset] = &[
 
 impl Preset {
     /// Parses the preset.
+    ///
+    /// # Errors
+    /// [`ModelError`], which a built-in preset never gives (tested).
     pub fn model(&self) -> Result<Model, ModelError> {
         Model::from_toml(self.text, &format!("preset {}", self.name))
     }
@@ -66,6 +69,10 @@ pub fn preset(name: &str) -> Option<&'static Preset> {
 }
 
 /// Loads `spec`: a preset name, or else a path to a model file.
+///
+/// # Errors
+/// [`ModelError`] for a file that cannot be read or is not a valid model,
+/// located by file, line and column.
 pub fn load(spec: &str) -> Result<Model, ModelError> {
     if let Some(p) = preset(spec) {
         return p.model();

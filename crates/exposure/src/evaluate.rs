@@ -35,6 +35,10 @@ pub struct AxisChoice {
 }
 
 /// Decides the axes of a record with `channels` in `context`.
+///
+/// # Errors
+/// [`ExposureError::Setup`] when the columns cannot be matched to axes
+/// (unknown names, no axis found, an axis named twice), with what to write.
 pub fn plan_axes(
     channels: &[String],
     context: Context,

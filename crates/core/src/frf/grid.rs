@@ -68,6 +68,12 @@ impl Grid {
 }
 
 /// `points` frequencies from `from_hz` to `to_hz` inclusive.
+///
+/// # Errors
+/// [`AnalysisError::BadFrequency`] for an end that is not finite or lies
+/// outside [`FREQUENCY_RANGE_HZ`], [`AnalysisError::BadGrid`] for ends in
+/// the wrong order, no
+/// points, one point between two different ends, or more than the limit.
 pub fn grid(
     from_hz: f64,
     to_hz: f64,
@@ -111,6 +117,11 @@ pub fn grid(
 }
 
 /// Checks an explicit list of frequencies.
+///
+/// # Errors
+/// [`AnalysisError::BadGrid`] for an empty list,
+/// [`AnalysisError::BadFrequency`] for a frequency that is not finite or
+/// lies outside [`FREQUENCY_RANGE_HZ`].
 pub fn check_list(frequencies_hz: &[f64]) -> Result<(), AnalysisError> {
     if frequencies_hz.is_empty() {
         return Err(AnalysisError::BadGrid(

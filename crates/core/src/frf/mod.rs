@@ -14,7 +14,10 @@ mod lanes;
 pub mod peaks;
 pub(crate) mod plan;
 
-pub use grid::{DEFAULT_FROM_HZ, DEFAULT_POINTS, DEFAULT_TO_HZ, Grid, Spacing, check_list, grid};
+pub use grid::{
+    DEFAULT_FROM_HZ, DEFAULT_POINTS, DEFAULT_TO_HZ, FREQUENCY_RANGE_HZ, Grid, Spacing, check_list,
+    grid,
+};
 pub use peaks::Peak;
 
 /// Which inputs move (the name the library-first API uses: `Input::All`).
@@ -174,6 +177,15 @@ impl System {
 }
 
 /// The frequency response of `sys` at `frequencies_hz` (each > 0).
+///
+/// # Errors
+/// [`AnalysisError::BadGrid`] / [`AnalysisError::BadFrequency`] for an empty
+/// list or a frequency that is not finite or outside
+/// [`FREQUENCY_RANGE_HZ`];
+/// [`AnalysisError::NoInputs`] and [`AnalysisError::UnknownInput`] for the
+/// excitation; [`AnalysisError::NoConvergence`] or
+/// [`AnalysisError::Inaccurate`] from the eigen-analysis behind the plan;
+/// [`AnalysisError::Singular`] at an undamped resonance hit exactly.
 pub fn frequency_response(
     sys: &System,
     excitation: &Excitation,
@@ -186,6 +198,9 @@ pub fn frequency_response(
 }
 
 /// Evaluates a prepared plan over the frequencies.
+///
+/// # Errors
+/// As [`frequency_response`], for the frequencies.
 pub fn respond(
     sys: &System,
     plan: &Plan,

@@ -61,6 +61,11 @@ const RIGID_TOL: f64 = 1e-7;
 const REAL_TOL: f64 = 1e-7;
 
 /// Computes the damped modes of `sys`.
+///
+/// # Errors
+/// [`AnalysisError::NoConvergence`] when the state-space eigen-solver does
+/// not converge, [`AnalysisError::Inaccurate`] when its residual is too
+/// large to trust.
 pub fn damped_modes(sys: &System) -> Result<DampedModes, AnalysisError> {
     let eig = state_eigen(sys)?;
     let scale = eig.poles.iter().fold(0.0f64, |s, p| s.max(p.norm()));

@@ -87,6 +87,11 @@ pub(crate) fn mass_factor(sys: &System) -> Result<Llt<f64>, AnalysisError> {
 }
 
 /// Computes the undamped modes of `sys`.
+///
+/// # Errors
+/// [`AnalysisError::NoConvergence`] when the mass matrix has no Cholesky
+/// factor or the eigen-solver does not converge,
+/// [`AnalysisError::Inaccurate`] when the residual is too large to trust.
 pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
     let n = sys.n();
     let m = &sys.mass.qq;

@@ -131,12 +131,19 @@ fn unit_of(base: &str, suffix: &str) -> String {
 
 /// Builds the continuous form of `sys`, every input's motion integrated
 /// from its acceleration.
+///
+/// # Errors
+/// [`AnalysisError::NoConvergence`] when the mass matrix has no Cholesky
+/// factor.
 pub fn continuous(sys: &System, choice: ChannelChoice) -> Result<Continuous, AnalysisError> {
     continuous_with(sys, choice, &vec![false; sys.m()])
 }
 
 /// Builds the continuous form of `sys`; `given[j]` says that input j's
 /// displacement and velocity are given with its acceleration.
+///
+/// # Errors
+/// As [`continuous`].
 pub fn continuous_with(
     sys: &System,
     choice: ChannelChoice,

@@ -41,6 +41,12 @@ pub trait Source {
 }
 
 /// Opens `path` as WAV (by its `.wav` extension) or else as CSV.
+///
+/// # Errors
+/// [`ExposureError::Io`] for a file that cannot be opened,
+/// [`ExposureError::Csv`] (with its line) or [`ExposureError::Wav`] for a
+/// header or format it cannot use (a CSV without a time column or
+/// `fs_hz`, a WAV of integer samples without `sensitivity`, …).
 pub fn open(path: &Path, options: &ReadOptions) -> Result<Box<dyn Source>, ExposureError> {
     let is_wav = path
         .extension()
