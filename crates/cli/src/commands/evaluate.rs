@@ -5,14 +5,15 @@ use bodyvib_exposure::assess::{Report, assess};
 use bodyvib_exposure::context::Context;
 use bodyvib_exposure::daily::Assessment;
 use bodyvib_exposure::evaluate::{
-    AxisChoice, AxisResult, AxisSpec, EvalOptions, evaluate, evaluate_with, plan_axes,
+    AxisChoice, AxisResult, EvalOptions, evaluate, evaluate_with, plan_axes,
 };
 use bodyvib_exposure::record::{ReadOptions, open, parse_duration};
 use bodyvib_exposure::{ExposureError, Weighting};
 use serde_json::{Value, json};
 
+use super::export::Export;
 use crate::args::{ContextArg, EvaluateArgs, ShowFormat};
-use crate::output::{Series, emit};
+use crate::output::emit;
 use crate::progress::Progress;
 use crate::table::{Table, num};
 
@@ -117,73 +118,6 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         ShowFormat::Table => to_table(&report, &files),
     };
     emit(args.out.output.as_deref(), &text).context("evaluate")
-}
-
-/// The weighted signals of every axis, as rows in a file.
-struct Export {
-    series: Series,
-    /// Samples of each axis not yet in a row.
-    queues: Vec<std::collections::VecDeque<f64>>,
-    row: Vec<f64>,
-    /// The file's error, kept to report it with its path.
-    failed: Option<anyhow::Error>,
-}
-
-impl Export {
-    fn new(
-        path: &std::path::Path,
-        axes: &[AxisSpec],
-        channels: &[String],
-        fs: f64,
-    ) -> Result<Export> {
-        let named: Vec<(String, String)> = axes
-            .iter()
-            .map(|a| {
-                let unit = if a.weighting == Weighting::We {
-                    "rad/s^2"
-                } else {
-                    "m/s^2"
-                };
-                (
-                    format!("{}_{}", channels[a.channel], a.weighting.name()),
-                    unit.to_string(),
-                )
-            })
-            .collect();
-        Ok(Export {
-            series: Series::create(path, &named, fs, None)?,
-            queues: vec![Default::default(); axes.len()],
-            row: Vec::new(),
-            failed: None,
-        })
-    }
-
-    /// Takes a block of axis `axis` and writes every row now complete.
-    fn push(&mut self, axis: usize, x: &[f64]) -> Result<(), ExposureError> {
-        self.queues[axis].extend(x.iter().copied());
-        let n = self.queues.iter().map(|q| q.len()).min().unwrap_or(0);
-        if n == 0 {
-            return Ok(());
-        }
-        self.row.clear();
-        for _ in 0..n {
-            for q in &mut self.queues {
-                self.row.push(q.pop_front().unwrap_or(0.0));
-            }
-        }
-        match self.series.write(&self.row) {
-            Ok(()) => Ok(()),
-            Err(e) => {
-                let message = e.to_string();
-                self.failed = Some(e);
-                Err(ExposureError::Io(message))
-            }
-        }
-    }
-
-    fn commit(self) -> Result<()> {
-        self.series.commit()
-    }
 }
 
 /// The default evaluation (ISO 2631-1 health, every axis the file's

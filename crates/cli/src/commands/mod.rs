@@ -1,6 +1,7 @@
 //! One module a command; each turns core results into text.
 
 mod evaluate;
+mod export;
 mod frf;
 mod inspect;
 mod modes;

@@ -399,32 +399,19 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     if let Some(f) = file {
         f.commit()?;
     }
-    let duration = done as f64 / fs;
+    let report = RunReport {
+        model: &args.model,
+        fs,
+        samples: done,
+        drift_free: sim.drift_free(),
+        channels: &channels,
+        plain: &plain,
+        summaries: &summaries,
+        predicted: &predicted,
+    };
     let text = match args.format {
-        ShowFormat::Json => format!(
-            "{}\n",
-            serde_json::to_string_pretty(&to_json(
-                &args.model,
-                fs,
-                duration,
-                sim.drift_free(),
-                &channels,
-                &plain,
-                &summaries,
-                &predicted
-            ))?
-        ),
-        ShowFormat::Table => to_table(
-            &args.model,
-            fs,
-            duration,
-            sim.drift_free(),
-            &channels,
-            &plain,
-            &summaries,
-            &predicted,
-            done,
-        ),
+        ShowFormat::Json => format!("{}\n", serde_json::to_string_pretty(&to_json(&report))?),
+        ShowFormat::Table => to_table(&report),
     };
     if !(args.out.output.is_some() && args.format == ShowFormat::Table && !args.evaluate) {
         emit(None, &text)?;

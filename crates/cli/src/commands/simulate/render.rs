@@ -19,18 +19,33 @@ pub(super) fn predict(
     bodyvib_ride::predict::predicted_a_w(sys, input, output, w, psd).ok()
 }
 
-#[allow(clippy::too_many_arguments)]
-pub(super) fn to_json(
-    model: &str,
-    fs: f64,
-    duration: f64,
-    drift_free: bool,
-    channels: &[bodyvib_core::sim::Channel],
-    plain: &[(f64, f64)],
-    summaries: &[(String, Weighting, Summary)],
-    predicted: &[Option<f64>],
-) -> serde_json::Value {
-    let n = (duration * fs).round().max(1.0);
+/// What a run reports, in either format.
+pub(super) struct RunReport<'a> {
+    pub(super) model: &'a str,
+    pub(super) fs: f64,
+    /// Samples simulated (the duration is samples / fs).
+    pub(super) samples: u64,
+    pub(super) drift_free: bool,
+    pub(super) channels: &'a [bodyvib_core::sim::Channel],
+    /// Per channel: sum of squares and peak.
+    pub(super) plain: &'a [(f64, f64)],
+    pub(super) summaries: &'a [(String, Weighting, Summary)],
+    pub(super) predicted: &'a [Option<f64>],
+}
+
+pub(super) fn to_json(r: &RunReport) -> serde_json::Value {
+    let RunReport {
+        model,
+        fs,
+        samples,
+        drift_free,
+        channels,
+        plain,
+        summaries,
+        predicted,
+    } = *r;
+    let duration = samples as f64 / fs;
+    let n = (samples as f64).max(1.0);
     json!({
         "model": model,
         "fs_hz": fs,
@@ -46,18 +61,18 @@ pub(super) fn to_json(
     })
 }
 
-#[allow(clippy::too_many_arguments)]
-pub(super) fn to_table(
-    model: &str,
-    fs: f64,
-    duration: f64,
-    drift_free: bool,
-    channels: &[bodyvib_core::sim::Channel],
-    plain: &[(f64, f64)],
-    summaries: &[(String, Weighting, Summary)],
-    predicted: &[Option<f64>],
-    samples: u64,
-) -> String {
+pub(super) fn to_table(r: &RunReport) -> String {
+    let RunReport {
+        model,
+        fs,
+        samples,
+        drift_free,
+        channels,
+        plain,
+        summaries,
+        predicted,
+    } = *r;
+    let duration = samples as f64 / fs;
     let mut out = format!(
         "{model}: {} s at {} Hz ({samples} samples)\n",
         num(duration, 5),
