@@ -3,9 +3,10 @@
 use std::path::Path;
 
 use anyhow::Result;
-use bodyvib_core::modal::{DampedMode, DampedModes, ModeKind, Modes, damped_modes, undamped_modes};
+use bodyvib_core::modal::{
+    DampedMode, DampedModes, ModalReport, ModeKind, Modes, damped_modes, undamped_modes,
+};
 use bodyvib_core::{Model, System};
-use serde_json::{Value, json};
 
 use super::{in_model, load};
 use crate::args::Format;
@@ -35,9 +36,8 @@ pub fn run(
     }
     let text = match format {
         Format::Json => {
-            let mut value = to_json(&sys, &modes, &damped);
-            add_postures(&mut value, &model, &modes)?;
-            format!("{}\n", serde_json::to_string_pretty(&value)?)
+            let r = report(&sys, &model, &modes, &damped)?;
+            format!("{}\n", serde_json::to_string_pretty(&r)?)
         }
         Format::Csv => to_csv(&sys, &modes),
         Format::Table => to_table(&sys, &modes, &damped),
@@ -45,87 +45,14 @@ pub fn run(
     emit(output, &text)
 }
 
-fn kind(k: ModeKind) -> &'static str {
-    match k {
-        ModeKind::Elastic => "elastic",
-        ModeKind::RigidBody => "rigid",
-        ModeKind::Unstable => "unstable",
-    }
-}
-
-fn damped_json(d: &DampedMode) -> Value {
-    match d {
-        DampedMode::Underdamped {
-            omega_rad_s,
-            frequency_hz,
-            damped_frequency_hz,
-            damping_ratio,
-            pole,
-        } => json!({
-            "kind": "underdamped",
-            "omega_rad_s": omega_rad_s,
-            "frequency_hz": frequency_hz,
-            "damped_frequency_hz": damped_frequency_hz,
-            "damping_ratio": damping_ratio,
-            "pole": {"re": pole.re, "im": pole.im},
-            "unstable": d.is_unstable(),
-        }),
-        DampedMode::Overdamped { pole } => json!({
-            "kind": "overdamped",
-            "pole": pole,
-            "time_constant_s": if *pole != 0.0 { json!(-1.0 / pole) } else { Value::Null },
-            "unstable": d.is_unstable(),
-        }),
-        DampedMode::RigidBody => json!({"kind": "rigid", "pole": 0.0}),
-    }
-}
-
-pub fn to_json(sys: &System, modes: &Modes, damped: &DampedModes) -> Value {
-    let names: Vec<&str> = sys.coordinates.iter().map(|c| c.name.as_str()).collect();
-    let by_input = |values: &[Option<f64>]| -> Value {
-        sys.inputs
-            .iter()
-            .zip(values)
-            .map(|(u, v)| (u.name.clone(), json!(v)))
-            .collect::<serde_json::Map<_, _>>()
-            .into()
-    };
-    json!({
-        "model": sys.name,
-        "coordinates": names,
-        "modes": modes.modes.iter().enumerate().map(|(i, m)| json!({
-            "mode": i + 1,
-            "kind": kind(m.kind),
-            "omega_rad_s": m.omega_rad_s,
-            "frequency_hz": m.frequency_hz,
-            "dominant": names[m.dominant],
-            "shape": m.shape,
-            "energy_shares": m.energy_shares,
-            "effective_mass": by_input(&m.effective_mass),
-        })).collect::<Vec<_>>(),
-        "static_mass": by_input(&modes.static_mass),
-        "residual": modes.residual,
-        "damped_modes": damped.modes.iter().map(damped_json).collect::<Vec<_>>(),
-        "damped_residual": damped.residual,
-    })
-}
-
-/// For a model with bodies: the posture at rest (`posture`) and each mode's
-/// displaced posture (`modes[i].posture`, drawn at `posture_scale` times the
-/// mass-normalised shape).
-pub fn add_postures(value: &mut Value, model: &Model, modes: &Modes) -> Result<()> {
+/// The named modes, with the postures of a model with bodies.
+fn report(sys: &System, model: &Model, modes: &Modes, damped: &DampedModes) -> Result<ModalReport> {
     let shapes: Vec<&[f64]> = modes.modes.iter().map(|m| m.shape.as_slice()).collect();
-    let Some(poses) = model.postures(&shapes)? else {
-        return Ok(());
-    };
-    for (i, (rest, shown, scale)) in poses.iter().enumerate() {
-        if i == 0 {
-            value["posture"] = serde_json::to_value(rest)?;
-        }
-        value["modes"][i]["posture"] = serde_json::to_value(shown)?;
-        value["modes"][i]["posture_scale"] = json!(scale);
-    }
-    Ok(())
+    let r = ModalReport::new(sys, modes, damped);
+    Ok(match model.postures(&shapes)? {
+        Some(poses) => r.with_postures(poses),
+        None => r,
+    })
 }
 
 /// A damped mode as table cells: kind, f, f_d, ζ, pole.
@@ -183,7 +110,7 @@ fn to_csv(sys: &System, modes: &Modes) -> String {
     for (i, m) in modes.modes.iter().enumerate() {
         let mut row = vec![
             (i + 1).to_string(),
-            kind(m.kind).to_string(),
+            m.kind.name().to_string(),
             m.omega_rad_s.to_string(),
             m.frequency_hz.to_string(),
             sys.coordinates[m.dominant].name.clone(),

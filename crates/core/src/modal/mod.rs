@@ -2,10 +2,12 @@
 //! the state-space form).
 
 mod damped;
+mod report;
 pub(crate) mod state;
 mod undamped;
 
 pub use damped::{DampedMode, DampedModes, damped_modes};
+pub use report::{ModalReport, NamedMode};
 pub use state::{StateEigen, state_eigen, state_matrix};
 pub use undamped::{Mode, ModeKind, Modes, undamped_modes};
 pub(crate) use undamped::{classify, frobenius, mass_factor};

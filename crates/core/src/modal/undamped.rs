@@ -24,6 +24,17 @@ pub enum ModeKind {
     Unstable,
 }
 
+impl ModeKind {
+    /// `elastic`, `rigid` or `unstable`: the word tables and JSON use.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeKind::Elastic => "elastic",
+            ModeKind::RigidBody => "rigid",
+            ModeKind::Unstable => "unstable",
+        }
+    }
+}
+
 /// One undamped mode.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mode {
