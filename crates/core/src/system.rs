@@ -22,7 +22,7 @@
 use faer::Mat;
 
 /// A generalized coordinate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Coordinate {
     /// Name used in expressions and output.
     pub name: String,
@@ -33,7 +33,7 @@ pub struct Coordinate {
 }
 
 /// A base motion imposed on the model.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Input {
     /// Name used on the command line (`--input seat`).
     pub name: String,
@@ -60,7 +60,7 @@ impl Input {
 }
 
 /// A named output: `y = coordinate_gains·q + input_gains·u`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct OutputMap {
     /// Name of the output.
     pub name: String,

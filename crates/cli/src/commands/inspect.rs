@@ -5,8 +5,6 @@ use std::path::Path;
 use anyhow::Result;
 use bodyvib_core::modal::{DampedMode, ModeKind, damped_modes, undamped_modes};
 use bodyvib_core::presets::PRESETS;
-use bodyvib_core::system::to_rows as matrix_rows;
-use serde_json::json;
 
 use super::{in_model, load};
 use crate::args::ShowFormat;
@@ -110,41 +108,10 @@ pub fn show(spec: &str, format: ShowFormat, output: Option<&Path>) -> Result<()>
     let values = model.parameter_values()?;
     let names: Vec<&str> = sys.coordinates.iter().map(|c| c.name.as_str()).collect();
     let text = match format {
-        ShowFormat::Json => {
-            let params: serde_json::Map<String, serde_json::Value> = model
-                .parameters
-                .iter()
-                .zip(values.values())
-                .map(|(p, v)| (p.name.clone(), json!(v)))
-                .collect();
-            let doc = json!({
-                "model": sys.name,
-                "title": model.info.title,
-                "source": model.info.source,
-                "coordinates": names,
-                "units": sys.coordinates.iter().map(|c| c.unit.as_str()).collect::<Vec<_>>(),
-                "inputs": sys.inputs.iter().map(|u| json!({"name": u.name, "symbol": u.symbol, "unit": u.unit})).collect::<Vec<_>>(),
-                "outputs": sys.outputs.iter().map(|o| json!({
-                    "name": o.name, "unit": o.unit,
-                    "coordinate_gains": o.coordinate_gains, "input_gains": o.input_gains,
-                })).collect::<Vec<_>>(),
-                "parameters": params,
-                "mass": matrix_rows(&sys.mass.qq),
-                "damping": matrix_rows(&sys.damping.qq),
-                "stiffness": matrix_rows(&sys.stiffness.qq),
-                "input_coupling": {
-                    "mass": matrix_rows(&sys.mass.qu),
-                    "damping": matrix_rows(&sys.damping.qu),
-                    "stiffness": matrix_rows(&sys.stiffness.qu),
-                },
-                "input_input": {
-                    "mass": matrix_rows(&sys.mass.uu),
-                    "damping": matrix_rows(&sys.damping.uu),
-                    "stiffness": matrix_rows(&sys.stiffness.uu),
-                },
-            });
-            format!("{}\n", serde_json::to_string_pretty(&doc)?)
-        }
+        ShowFormat::Json => format!(
+            "{}\n",
+            serde_json::to_string_pretty(&model.describe(&sys)?)?
+        ),
         ShowFormat::Table => {
             let mut out = if model.info.title.is_empty() {
                 format!("{}\n", sys.name)

@@ -5,6 +5,7 @@
 pub mod attach;
 mod bodies;
 mod build;
+mod describe;
 mod error;
 mod file;
 mod params;
@@ -14,6 +15,7 @@ use std::collections::HashMap;
 pub use crate::expr::Field;
 pub use crate::system::{Coordinate, Input};
 pub use bodies::{BodyMap, BodyPart};
+pub use describe::{Coupling, Description};
 pub use error::{ModelError, ModelErrorKind, line_col};
 pub use params::ParameterValues;
 
