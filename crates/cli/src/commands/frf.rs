@@ -6,7 +6,6 @@ use bodyvib_core::frf::Complex as C64;
 use bodyvib_core::frf::{
     Excitation, FrequencyResponse, Spacing, frequency_response, grid, polar_deg,
 };
-use serde_json::{Value, json};
 
 use super::{in_model, load};
 use crate::args::{Format, FrfArgs, SpacingArg};
@@ -43,7 +42,7 @@ pub fn run(args: &FrfArgs) -> Result<()> {
         plot(args, &sys, &r, &excitation, &frequencies, path)?;
     }
     let text = match args.format {
-        Format::Json => format!("{}\n", serde_json::to_string_pretty(&to_json(&r))?),
+        Format::Json => format!("{}\n", serde_json::to_string_pretty(&r)?),
         Format::Csv => to_csv(&r),
         Format::Table => to_table(&sys, &r),
     };
@@ -141,54 +140,6 @@ fn curves(r: &FrequencyResponse) -> Vec<(String, Vec<C64>)> {
 
 fn polar(values: &[C64]) -> (Vec<f64>, Vec<f64>) {
     values.iter().map(|z| polar_deg(*z)).unzip()
-}
-
-fn to_json(r: &FrequencyResponse) -> Value {
-    let mut curves = curves(r).into_iter();
-    let pair = |values: Vec<C64>| {
-        let (magnitude, phase) = polar(&values);
-        let re: Vec<f64> = values.iter().map(|z| z.re).collect();
-        let im: Vec<f64> = values.iter().map(|z| z.im).collect();
-        json!({"magnitude": magnitude, "phase_deg": phase, "re": re, "im": im})
-    };
-    let apparent = pair(curves.next().map(|c| c.1).unwrap_or_default());
-    let impedance = pair(curves.next().map(|c| c.1).unwrap_or_default());
-    let transmissibility: serde_json::Map<String, Value> = r
-        .outputs
-        .iter()
-        .zip(curves)
-        .map(|(o, (name, values))| {
-            let mut v = pair(values);
-            v["unit"] = json!(o.unit);
-            (name, v)
-        })
-        .collect();
-    json!({
-        "model": r.model,
-        "input": r.input,
-        "frequency_hz": r.frequency_hz,
-        "apparent_mass": apparent,
-        "impedance": impedance,
-        "transmissibility": transmissibility,
-        "units": {
-            "apparent_mass": r.force_units().apparent_mass,
-            "impedance": r.force_units().impedance,
-        },
-        "method": r.method,
-        "peaks": r
-            .peaks()
-            .into_iter()
-            .map(|(name, p)| {
-                let refined = json!({"frequency_hz": p.frequency_hz, "magnitude": p.magnitude});
-                let v = json!({
-                    "frequency_hz": p.grid_frequency_hz,
-                    "magnitude": p.grid_magnitude,
-                    "refined": refined,
-                });
-                (name, v)
-            })
-            .collect::<serde_json::Map<String, Value>>(),
-    })
 }
 
 /// Each transmissibility's peak on the grid (`frf::peaks`), when it lies

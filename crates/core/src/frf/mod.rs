@@ -13,6 +13,7 @@ mod grid;
 mod lanes;
 pub mod peaks;
 pub(crate) mod plan;
+mod wire;
 
 pub use grid::{
     DEFAULT_FROM_HZ, DEFAULT_POINTS, DEFAULT_TO_HZ, FREQUENCY_RANGE_HZ, Grid, Spacing, check_list,

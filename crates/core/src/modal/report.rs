@@ -35,7 +35,13 @@ impl Serialize for DampedMode {
                 m.serialize_entry("frequency_hz", frequency_hz)?;
                 m.serialize_entry("damped_frequency_hz", damped_frequency_hz)?;
                 m.serialize_entry("damping_ratio", damping_ratio)?;
-                m.serialize_entry("pole", &Pole { re: pole.re, im: pole.im })?;
+                m.serialize_entry(
+                    "pole",
+                    &Pole {
+                        re: pole.re,
+                        im: pole.im,
+                    },
+                )?;
                 m.serialize_entry("unstable", &self.is_unstable())?;
             }
             DampedMode::Overdamped { pole } => {
