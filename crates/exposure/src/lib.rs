@@ -45,6 +45,8 @@ pub mod signal;
 pub mod spectrum;
 pub mod trace;
 pub mod weighting;
+mod wire;
 
 pub use error::ExposureError;
 pub use weighting::{Weighting, WeightingFilter};
+pub use wire::Labelled;

@@ -114,7 +114,7 @@ fn example_model_matrices_are_the_hand_computed_ones() {
     assert_eq!(doc["units"], serde_json::json!(["m", "rad"]));
     assert_eq!(
         doc["inputs"],
-        serde_json::json!([{"name": "seat", "symbol": "q0", "unit": "m"}])
+        serde_json::json!([{"name": "seat", "symbol": "q0", "unit": "m", "description": "vertical seat displacement"}])
     );
 
     let params = doc["parameters"].as_object().unwrap();

@@ -17,7 +17,7 @@ use super::export::Export;
 use crate::args::{ContextArg, EvaluateArgs, ShowFormat};
 use crate::output::emit;
 use crate::progress::Progress;
-use render::{to_json, to_table};
+use render::to_table;
 
 pub fn run(args: &EvaluateArgs) -> Result<()> {
     let context = match args.context {
@@ -115,7 +115,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     let text = match args.format {
         ShowFormat::Json => format!(
             "{}\n",
-            serde_json::to_string_pretty(&to_json(&report, &files))?
+            serde_json::to_string_pretty(&report.with_files(&files))?
         ),
         ShowFormat::Table => to_table(&report, &files),
     };
