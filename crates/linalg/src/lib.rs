@@ -15,6 +15,11 @@ so [`solve`] and [`inverse`] are a written-out LU with partial pivoting
 that returns a [`LinalgError`] instead: the matrices come from user model
 files.
 
+faer's self-adjoint eigen-solver is made for large matrices; at the 6×6 of
+a population sweep's blocks its set-up dominates, so
+[`symmetric_eigenvalues`] is the classical tridiagonal QL for small
+matrices (eigenvalues only), tested against faer's.
+
 # Example
 ```
 use faer::mat;
@@ -26,9 +31,11 @@ assert!((e[(1, 0)] - theta.sin()).abs() < 1e-15);
 ```
 */
 
+mod eigen;
 mod expm;
 mod solve;
 
+pub use eigen::{MAX_ORDER, symmetric_eigenvalues};
 pub use expm::expm;
 pub use solve::{inverse, solve};
 

@@ -92,29 +92,22 @@ fn omega_squared(k: &[f64], mass: &[f64], n: usize) -> Option<Vec<f64>> {
         forward(&l, n, &mut col);
         (0..n).for_each(|i| y[j * n + i] = col[i]);
     }
-    let mut a = faer::Mat::<f64>::zeros(n, n);
+    // Row-major; only the lower triangle is read by the eigen-solver.
+    let mut a = vec![0.0; n * n];
     for j in 0..n {
         // Row j of Y (stored by columns) is column j of Yᵀ.
         (0..n).for_each(|i| col[i] = y[i * n + j]);
         forward(&l, n, &mut col);
-        (0..n).for_each(|i| a[(i, j)] = col[i]);
+        (0..n).for_each(|i| a[i * n + j] = col[i]);
     }
-    // Symmetric to rounding; made exactly so.
-    for j in 0..n {
-        for i in j + 1..n {
-            let v = 0.5 * (a[(i, j)] + a[(j, i)]);
-            a[(i, j)] = v;
-            a[(j, i)] = v;
-        }
-    }
-    let trace: f64 = (0..n).map(|i| a[(i, i)]).sum();
-    let size: f64 = (0..n).map(|i| a[(i, i)].abs()).sum();
+    let trace: f64 = (0..n).map(|i| a[i * n + i]).sum();
+    let size: f64 = (0..n).map(|i| a[i * n + i].abs()).sum();
     // A coordinate in a group of its own is its own eigenvalue, without
-    // the 0.2 µs of a solver call (seated7 has one such group).
+    // a solver call (seated7 has one such group).
     let mut lambdas = if n == 1 {
-        vec![a[(0, 0)]]
+        vec![a[0]]
     } else {
-        a.self_adjoint_eigenvalues(faer::Side::Lower).ok()?
+        bodyvib_linalg::symmetric_eigenvalues(&mut a, n)?
     };
     lambdas.sort_by(f64::total_cmp);
     let sum: f64 = lambdas.iter().sum();
