@@ -2,7 +2,9 @@
 //! block in a population sweep): the hand-written tridiagonal QL against
 //! faer's self-adjoint solver.
 
-use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
 
 fn matrix(n: usize) -> Vec<f64> {
     // A spring chain with couplings: symmetric, positive definite.
