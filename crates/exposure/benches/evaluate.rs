@@ -1,5 +1,6 @@
 //! One hour of single-axis seat acceleration at 1 kHz (3.6 M samples):
-//! weighting plus every metric, with and without the band spectrum.
+//! weighting plus every metric, with and without the band spectrum; and
+//! the one-time design of a filter.
 //!
 //! Reference (issue 3): a frequency-domain Python implementation takes about
 //! a second for this; the target is well under 50 ms.
@@ -68,5 +69,17 @@ fn hour(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, hour);
+/// The one-time design of a filter: discretisation (matrix exponential),
+/// the biquad cascade and its check against the state-space form.
+fn design(c: &mut Criterion) {
+    let mut g = c.benchmark_group("filter design at 1 kHz");
+    for w in [Weighting::Wk, Weighting::Wd] {
+        g.bench_function(format!("WeightingFilter::new({w})"), |b| {
+            b.iter(|| WeightingFilter::new(black_box(w), 1000.0).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, hour, design);
 criterion_main!(benches);

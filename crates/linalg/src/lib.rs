@@ -37,7 +37,7 @@ mod solve;
 
 pub use eigen::{MAX_ORDER, symmetric_eigenvalues};
 pub use expm::expm;
-pub use solve::{inverse, solve};
+pub use solve::{inverse, solve, solve_in_place};
 
 /// Why a dense operation has no result.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]

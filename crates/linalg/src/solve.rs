@@ -36,12 +36,59 @@ pub fn solve<T: ComplexField>(a: MatRef<'_, T>, b: MatRef<'_, T>) -> Result<Mat<
     if !(a.is_all_finite() && b.is_all_finite()) {
         return Err(LinalgError::NotFinite);
     }
+    // Column-major copies for the kernel.
+    let mut lu: Vec<T> = (0..n)
+        .flat_map(|j| (0..n).map(move |i| a[(i, j)].clone()))
+        .collect();
+    let k = b.ncols();
+    let mut x: Vec<T> = (0..k)
+        .flat_map(|j| (0..n).map(move |i| b[(i, j)].clone()))
+        .collect();
+    solve_in_place(&mut lu, n, &mut x)?;
+    Ok(Mat::from_fn(n, k, |i, j| x[j * n + i].clone()))
+}
+
+/// As [`solve`], on column-major slices and without allocating: `a` holds
+/// the n×n matrix (overwritten by its LU factors), `b` the right-hand
+/// sides, n rows each (overwritten by the solution). For the many small
+/// solves of a frequency response.
+///
+/// # Errors
+/// [`LinalgError::NotSquare`] when `a` does not hold n² entries,
+/// [`LinalgError::RowMismatch`] when `b`'s length is not a multiple of
+/// n, and otherwise as [`solve`].
+///
+/// # Example
+/// ```
+/// // [[4, 1], [2, 3]] x = [1, 2], stored by columns: x = [0.1, 0.6].
+/// let mut a = [4.0f64, 2.0, 1.0, 3.0];
+/// let mut b = [1.0f64, 2.0];
+/// bodyvib_linalg::solve_in_place(&mut a, 2, &mut b)?;
+/// assert!((b[0] - 0.1).abs() < 1e-15 && (b[1] - 0.6).abs() < 1e-15);
+/// # Ok::<(), bodyvib_linalg::LinalgError>(())
+/// ```
+pub fn solve_in_place<T: ComplexField>(
+    lu: &mut [T],
+    n: usize,
+    x: &mut [T],
+) -> Result<(), LinalgError> {
+    if lu.len() != n * n {
+        let cols = if n == 0 { lu.len() } else { lu.len() / n };
+        return Err(LinalgError::NotSquare { rows: n, cols });
+    }
+    if n == 0 || !x.len().is_multiple_of(n) {
+        return Err(LinalgError::RowMismatch {
+            expected: n,
+            got: x.len(),
+        });
+    }
+    if !lu.iter().chain(x.iter()).all(|v| T::is_finite_impl(v)) {
+        return Err(LinalgError::NotFinite);
+    }
     let zero = T::zero_impl();
-    let mut lu = a.to_owned();
-    let mut x = b.to_owned();
-    let mut l = vec![zero.clone(); n];
+    let cols = x.len() / n;
     for k in 0..n {
-        let col = lu.col_as_slice(k);
+        let col = &lu[k * n..(k + 1) * n];
         let mut p = k;
         for i in k + 1..n {
             if abs1(&col[i]) > abs1(&col[p]) {
@@ -51,31 +98,32 @@ pub fn solve<T: ComplexField>(a: MatRef<'_, T>, b: MatRef<'_, T>) -> Result<Mat<
         if col[p] == zero {
             return Err(LinalgError::Singular);
         }
-        // Row swap, then the multipliers lᵢ = aᵢₖ/aₖₖ and the column updates
-        // aᵢⱼ −= lᵢ aₖⱼ (by columns: faer's storage).
-        for m in [&mut lu, &mut x] {
-            for j in 0..m.ncols() {
-                m.col_as_slice_mut(j).swap(k, p);
-            }
+        // Row swap, then the multipliers lᵢ = aᵢₖ/aₖₖ (kept below the
+        // pivot) and the column updates aᵢⱼ −= lᵢ aₖⱼ (by columns).
+        for m in [&mut *lu, &mut *x] {
+            m.chunks_exact_mut(n).for_each(|c| c.swap(k, p));
         }
-        let col = lu.col_as_slice(k);
-        for i in k + 1..n {
-            l[i] = div(&col[i], &col[k]);
+        let (done, rest) = lu.split_at_mut((k + 1) * n);
+        let col = &mut done[k * n..];
+        let pivot = col[k].clone();
+        for v in &mut col[k + 1..] {
+            *v = div(v, &pivot);
         }
+        let multipliers = &col[k + 1..];
         let update = |c: &mut [T]| {
             let t = c[k].clone();
-            for i in k + 1..n {
-                c[i] = sub(&c[i], &mul(&l[i], &t));
+            for (ci, li) in c[k + 1..].iter_mut().zip(multipliers) {
+                *ci = sub(ci, &mul(li, &t));
             }
         };
-        (k + 1..n).for_each(|j| update(lu.col_as_slice_mut(j)));
-        (0..x.ncols()).for_each(|j| update(x.col_as_slice_mut(j)));
+        rest.chunks_exact_mut(n).for_each(update);
+        x.chunks_exact_mut(n).for_each(update);
     }
     // U x = y, column by column of the right-hand side.
-    for j in 0..x.ncols() {
-        let c = x.col_as_slice_mut(j);
+    for j in 0..cols {
+        let c = &mut x[j * n..(j + 1) * n];
         for k in (0..n).rev() {
-            let u = lu.col_as_slice(k);
+            let u = &lu[k * n..(k + 1) * n];
             c[k] = div(&c[k], &u[k]);
             let t = c[k].clone();
             for i in 0..k {
@@ -83,8 +131,8 @@ pub fn solve<T: ComplexField>(a: MatRef<'_, T>, b: MatRef<'_, T>) -> Result<Mat<
             }
         }
     }
-    if x.is_all_finite() {
-        Ok(x)
+    if x.iter().all(|v| T::is_finite_impl(v)) {
+        Ok(())
     } else {
         Err(LinalgError::Singular)
     }
@@ -178,6 +226,22 @@ mod tests {
                 expected: 2,
                 got: 1
             })
+        );
+        // The slice form checks its lengths.
+        assert_eq!(
+            solve_in_place(&mut [1.0, 2.0, 3.0], 2, &mut [1.0, 1.0]),
+            Err(LinalgError::NotSquare { rows: 2, cols: 1 })
+        );
+        assert_eq!(
+            solve_in_place(&mut [1.0, 0.0, 0.0, 1.0], 2, &mut [1.0, 1.0, 1.0]),
+            Err(LinalgError::RowMismatch {
+                expected: 2,
+                got: 3
+            })
+        );
+        assert_eq!(
+            solve_in_place(&mut [1.0, 2.0, 2.0, 4.0], 2, &mut [1.0, 1.0]),
+            Err(LinalgError::Singular)
         );
         // Tiny pivots whose solution overflows.
         let tiny = mat![[1e-300, 0.0], [0.0, 1e-300]];

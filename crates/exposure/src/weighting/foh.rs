@@ -20,6 +20,9 @@ pub struct Foh {
     pub g_next: Vec<f64>,
     pub c: Vec<f64>,
     pub d: f64,
+    /// B̃ and D̃ of [`Foh::standard`], kept for [`Foh::response`].
+    b_std: Vec<f64>,
+    d_std: f64,
 }
 
 impl Foh {
@@ -41,13 +44,17 @@ impl Foh {
         let e = bodyvib_linalg::expm(m.as_ref())?;
         let gamma0: Vec<f64> = (0..n).map(|i| e[(i, n)]).collect();
         let gamma1: Vec<f64> = (0..n).map(|i| e[(i, n + 1)]).collect();
-        Ok(Foh {
+        let mut foh = Foh {
             phi: e.submatrix(0, 0, n, n).to_owned(),
             g_prev: gamma0.iter().zip(&gamma1).map(|(g0, g1)| g0 - g1).collect(),
             g_next: gamma1,
             c,
             d,
-        })
+            b_std: Vec::new(),
+            d_std: 0.0,
+        };
+        (foh.b_std, foh.d_std) = foh.standard();
+        Ok(foh)
     }
 
     /// States.
@@ -72,16 +79,31 @@ impl Foh {
     /// far below the sampling rate (where zI − Φ is nearly singular).
     pub fn response(&self, theta: f64) -> Complex64 {
         let n = self.order();
-        let (b, d) = self.standard();
+        let (b, d) = (&self.b_std, self.d_std);
         let delta = super::biquad::exp_m1(Complex64::new(0.0, theta));
-        let m = Mat::<Complex64>::from_fn(n, n, |i, j| {
-            let id = if i == j { 1.0 } else { 0.0 };
-            Complex64::new(id, 0.0) * delta - (self.phi[(i, j)] - id)
-        });
-        let rhs = Mat::<Complex64>::from_fn(n, 1, |i, _| Complex64::new(b[i], 0.0));
+        // On the stack for a weighting's order (the check of a design
+        // evaluates this 200 times, where allocation was half the time).
+        let (mut m_stack, mut x_stack) = ([Complex64::ZERO; 64], [Complex64::ZERO; 8]);
+        let (mut m_heap, mut x_heap);
+        let (m, x): (&mut [Complex64], &mut [Complex64]) = if n <= 8 {
+            (&mut m_stack[..n * n], &mut x_stack[..n])
+        } else {
+            m_heap = vec![Complex64::ZERO; n * n];
+            x_heap = vec![Complex64::ZERO; n];
+            (&mut m_heap, &mut x_heap)
+        };
+        for j in 0..n {
+            for i in 0..n {
+                let id = if i == j { 1.0 } else { 0.0 };
+                m[j * n + i] = Complex64::new(id, 0.0) * delta - (self.phi[(i, j)] - id);
+            }
+        }
+        x.iter_mut()
+            .zip(b)
+            .for_each(|(x, b)| *x = Complex64::new(*b, 0.0));
         // Singular only at a pole on the unit circle: the response is infinite.
-        match bodyvib_linalg::solve(m.as_ref(), rhs.as_ref()) {
-            Ok(x) => (0..n).map(|i| x[(i, 0)] * self.c[i]).sum::<Complex64>() + d,
+        match bodyvib_linalg::solve_in_place(m, n, x) {
+            Ok(()) => x.iter().zip(&self.c).map(|(x, c)| x * c).sum::<Complex64>() + d,
             Err(_) => Complex64::new(f64::INFINITY, 0.0),
         }
     }
