@@ -73,7 +73,7 @@ pub fn solve_in_place<T: ComplexField>(
     x: &mut [T],
 ) -> Result<(), LinalgError> {
     if lu.len() != n * n {
-        let cols = if n == 0 { lu.len() } else { lu.len() / n };
+        let cols = lu.len().checked_div(n).unwrap_or(lu.len());
         return Err(LinalgError::NotSquare { rows: n, cols });
     }
     if n == 0 || !x.len().is_multiple_of(n) {
