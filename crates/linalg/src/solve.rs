@@ -37,13 +37,14 @@ pub fn solve<T: ComplexField>(a: MatRef<'_, T>, b: MatRef<'_, T>) -> Result<Mat<
         return Err(LinalgError::NotFinite);
     }
     // Column-major copies for the kernel.
-    let mut lu: Vec<T> = (0..n)
-        .flat_map(|j| (0..n).map(move |i| a[(i, j)].clone()))
-        .collect();
-    let k = b.ncols();
-    let mut x: Vec<T> = (0..k)
-        .flat_map(|j| (0..n).map(move |i| b[(i, j)].clone()))
-        .collect();
+    let columns = |m: MatRef<'_, T>| {
+        let mut v = Vec::with_capacity(m.nrows() * m.ncols());
+        for j in 0..m.ncols() {
+            v.extend(m.col(j).iter().cloned());
+        }
+        v
+    };
+    let (mut lu, mut x, k) = (columns(a), columns(b), b.ncols());
     solve_in_place(&mut lu, n, &mut x)?;
     Ok(Mat::from_fn(n, k, |i, j| x[j * n + i].clone()))
 }
@@ -100,8 +101,10 @@ pub fn solve_in_place<T: ComplexField>(
         }
         // Row swap, then the multipliers lᵢ = aᵢₖ/aₖₖ (kept below the
         // pivot) and the column updates aᵢⱼ −= lᵢ aₖⱼ (by columns).
-        for m in [&mut *lu, &mut *x] {
-            m.chunks_exact_mut(n).for_each(|c| c.swap(k, p));
+        if p != k {
+            for m in [&mut *lu, &mut *x] {
+                m.chunks_exact_mut(n).for_each(|c| c.swap(k, p));
+            }
         }
         let (done, rest) = lu.split_at_mut((k + 1) * n);
         let col = &mut done[k * n..];
