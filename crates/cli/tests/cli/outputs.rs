@@ -108,3 +108,30 @@ fn a_symbolic_link_is_followed_and_stays_a_link() {
             .contains("\"modes\"")
     );
 }
+
+/// A run killed while it writes (SIGKILL here; SIGTERM, SIGHUP and Ctrl-C
+/// also end the process without unwinding) leaves neither the output nor a
+/// temporary file: until complete, the output has no name.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_killed_run_leaves_nothing_behind() {
+    let dir = Dir::new();
+    let out = dir.path().join("long.csv");
+    // 10 h at 1 kHz: minutes of writing, killed after a second.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_bodyvib"))
+        .args(["simulate", "seated7-on-cushion", "--sine", "4:1"])
+        .args(["--duration", "36000", "--output"])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the run ended before it was killed: the test needs a longer run"
+    );
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_eq!(dir.listing(), Vec::<String>::new());
+}

@@ -1,7 +1,11 @@
 //! Where results go: standard output, or a file written whole or not at all.
 
+mod pending;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
+
+use pending::Pending;
 
 use anyhow::{Context, Result};
 use bodyvib_exposure::record::write::{SeriesFormat, SeriesMeta, SeriesWriter};
@@ -67,19 +71,6 @@ fn target(path: &Path) -> std::io::Result<Target> {
     }
 }
 
-/// The temporary file beside `path` that becomes `path` when complete.
-fn temporary(path: &Path) -> PathBuf {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    dir.join(format!(".{name}.{}.tmp", std::process::id()))
-}
-
 /// Writes `bytes` to `path` whole or not at all (see [`Target`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let (mut guard, mut file) = Streamed::open(path)?;
@@ -90,13 +81,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 /// A file written as results are computed, that appears under its name only
-/// when complete: a temporary file beside it, renamed by [`Streamed::commit`]
-/// and removed if dropped before (on an error, or a panic's unwinding). A
-/// device or FIFO is written through.
+/// when complete ([`Streamed::commit`]): until then it has no name (Linux)
+/// or a hidden one removed if dropped before (on an error, or a panic's
+/// unwinding); see [`pending`]. A device or FIFO is written through.
 pub struct Streamed {
     path: PathBuf,
     target: Target,
-    tmp: Option<PathBuf>,
+    tmp: Option<Pending>,
     committed: bool,
 }
 
@@ -109,12 +100,11 @@ impl Streamed {
                 path: real,
                 permissions,
             } => {
-                let tmp = temporary(real);
-                let file = std::fs::File::create(&tmp)?;
+                let (tmp, file) = Pending::create(real)?;
                 if let Some(p) = permissions
                     && let Err(e) = file.set_permissions(p.clone())
                 {
-                    let _ = std::fs::remove_file(&tmp);
+                    tmp.discard();
                     return Err(e);
                 }
                 (Some(tmp), file)
@@ -149,8 +139,7 @@ impl Streamed {
 
     fn finish(&mut self) -> std::io::Result<()> {
         if let (Some(tmp), Target::Replace { path, .. }) = (&self.tmp, &self.target) {
-            std::fs::File::open(tmp).and_then(|f| f.sync_all())?;
-            std::fs::rename(tmp, path)?;
+            tmp.finish(path)?;
         }
         self.committed = true;
         Ok(())
@@ -167,7 +156,7 @@ impl Streamed {
 impl Drop for Streamed {
     fn drop(&mut self) {
         if let (false, Some(tmp)) = (self.committed, &self.tmp) {
-            let _ = std::fs::remove_file(tmp);
+            tmp.discard();
         }
     }
 }
