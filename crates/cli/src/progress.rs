@@ -45,3 +45,25 @@ impl Drop for Progress {
         self.bar.finish_and_clear();
     }
 }
+
+/// A spinner with the elapsed time for work that reports no progress of
+/// its own (a dense eigen-solution of a large model), on a terminal only.
+pub struct Spinner(ProgressBar);
+
+impl Spinner {
+    pub fn start(label: String) -> Self {
+        let bar = ProgressBar::new_spinner();
+        let style = ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner());
+        bar.set_style(style);
+        bar.set_message(label);
+        bar.enable_steady_tick(Duration::from_millis(200));
+        Spinner(bar)
+    }
+}
+
+impl Drop for Spinner {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}

@@ -46,8 +46,17 @@ const EDITS: [&str; 12] = [
     "0", "-1", "1e308", "1e-308", "nan", "inf", "\"\"", "\"x\"", "[]", "{}", "1e999", "-0",
 ];
 
+/// Cases a test: `default` in CI (a few seconds), or `BODYVIB_FUZZ_CASES`
+/// for a long local run (docs/hardening.md).
+fn cases(default: u32) -> u32 {
+    std::env::var("BODYVIB_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 600, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(600), ..ProptestConfig::default() })]
 
     #[test]
     fn byte_mutations_never_panic(

@@ -84,8 +84,17 @@ fn exercise(bytes: &[u8], ext: &str, case: u64) {
     let _ = std::fs::remove_file(&path);
 }
 
+/// Cases a test: `default` in CI (a few seconds), or `BODYVIB_FUZZ_CASES`
+/// for a long local run (docs/hardening.md).
+fn cases(default: u32) -> u32 {
+    std::env::var("BODYVIB_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(300), ..ProptestConfig::default() })]
 
     #[test]
     fn mutated_records_never_panic(

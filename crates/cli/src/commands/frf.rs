@@ -78,7 +78,7 @@ fn plot(
 ) -> Result<()> {
     use crate::figures::response::{Curves, figure};
     let natural = |s: &System| -> Result<Vec<f64>> {
-        let m = in_model(&s.name, bodyvib_core::modal::undamped_modes(s))?;
+        let m = super::undamped(&s.name, s)?;
         Ok(m.modes
             .iter()
             .filter(|m| m.kind == bodyvib_core::modal::ModeKind::Elastic)

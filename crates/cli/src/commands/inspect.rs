@@ -3,10 +3,10 @@
 use std::path::Path;
 
 use anyhow::Result;
-use bodyvib_core::modal::{DampedMode, ModeKind, damped_modes, undamped_modes};
+use bodyvib_core::modal::{DampedMode, ModeKind};
 use bodyvib_core::presets::PRESETS;
 
-use super::{in_model, load};
+use super::load;
 use crate::args::ShowFormat;
 use crate::output::emit;
 use crate::table::{Table, num, short};
@@ -26,8 +26,8 @@ pub fn models() -> Result<()> {
 
 pub fn check(spec: &str) -> Result<()> {
     let (model, sys) = load(spec)?;
-    let modes = in_model(spec, undamped_modes(&sys))?;
-    let damped = in_model(spec, damped_modes(&sys))?;
+    let modes = super::undamped(spec, &sys)?;
+    let damped = super::damped(spec, &sys)?;
     let mut counts = vec![
         (sys.n(), "coordinate"),
         (sys.m(), "input"),

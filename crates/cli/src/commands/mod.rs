@@ -52,6 +52,33 @@ pub fn load(spec: &str) -> Result<(Model, System)> {
     Ok((model, system))
 }
 
+/// Coordinates from which a model's dense eigen-solutions take long enough
+/// (seconds: O(n³), a minute for the damped modes at 1000) to show a
+/// spinner while they run.
+const LARGE: usize = 300;
+
+fn spinner(sys: &System, what: &str) -> Option<crate::progress::Spinner> {
+    (sys.n() >= LARGE).then(|| {
+        crate::progress::Spinner::start(format!(
+            "{}: {what} of {} coordinates (dense, time grows as n³)",
+            sys.name,
+            sys.n()
+        ))
+    })
+}
+
+/// The undamped modes, with a spinner for a large model.
+pub fn undamped(spec: &str, sys: &System) -> Result<bodyvib_core::modal::Modes> {
+    let _s = spinner(sys, "undamped modes");
+    in_model(spec, bodyvib_core::modal::undamped_modes(sys))
+}
+
+/// The damped modes, with a spinner for a large model.
+pub fn damped(spec: &str, sys: &System) -> Result<bodyvib_core::modal::DampedModes> {
+    let _s = spinner(sys, "damped modes");
+    in_model(spec, bodyvib_core::modal::damped_modes(sys))
+}
+
 /// Prefixes an analysis error with the model it concerns.
 pub fn in_model<T>(spec: &str, r: Result<T, bodyvib_core::AnalysisError>) -> Result<T> {
     r.map_err(|e| anyhow::anyhow!("{spec}: {e}"))

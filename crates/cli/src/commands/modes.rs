@@ -3,12 +3,10 @@
 use std::path::Path;
 
 use anyhow::Result;
-use bodyvib_core::modal::{
-    DampedMode, DampedModes, ModalReport, ModeKind, Modes, damped_modes, undamped_modes,
-};
+use bodyvib_core::modal::{DampedMode, DampedModes, ModalReport, ModeKind, Modes};
 use bodyvib_core::{Model, System};
 
-use super::{in_model, load};
+use super::load;
 use crate::args::Format;
 use crate::output::emit;
 use crate::table::{Table, csv_line, num};
@@ -21,8 +19,8 @@ pub fn run(
     output: Option<&Path>,
 ) -> Result<()> {
     let (model, sys) = load(spec)?;
-    let modes = in_model(spec, undamped_modes(&sys))?;
-    let damped = in_model(spec, damped_modes(&sys))?;
+    let modes = super::undamped(spec, &sys)?;
+    let damped = super::damped(spec, &sys)?;
     if let Some(k) = animate
         && !(1..=modes.modes.len()).contains(&k)
     {

@@ -110,9 +110,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         );
     }
     let f = in_model(&args.model, grid(0.3, 20.0, args.points, Spacing::Log))?;
-    let n_modes = in_model(&args.model, bodyvib_core::modal::undamped_modes(&sys))?
-        .modes
-        .len();
+    let n_modes = super::undamped(&args.model, &sys)?.modes.len();
     let sweep = Sweep::new(&model, &vary, args.seed, &f)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))

@@ -7,6 +7,7 @@
 mod util;
 
 mod bodies;
+mod corpus;
 mod errors;
 mod evaluate;
 mod example;

@@ -8,7 +8,7 @@ use std::fmt::Write;
 
 use anyhow::Result;
 use bodyvib_core::frf::{Excitation, Spacing, frequency_response, grid};
-use bodyvib_core::modal::{ModeKind, Modes, damped_modes, undamped_modes};
+use bodyvib_core::modal::{ModeKind, Modes};
 use bodyvib_core::presets::{PAPER_PRESETS, PAPER_TABLE6};
 use bodyvib_core::{Model, System};
 
@@ -25,7 +25,7 @@ use sections::*;
 
 pub fn run(args: &ReportArgs) -> Result<()> {
     let (model, sys) = load(&args.model)?;
-    let modes = in_model(&args.model, undamped_modes(&sys))?;
+    let modes = super::undamped(&args.model, &sys)?;
     let mut html = String::new();
     let title = if model.info.title.is_empty() {
         args.model.clone()

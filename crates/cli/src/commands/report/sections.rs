@@ -69,7 +69,7 @@ pub(super) fn nearest_rows(modes: &Modes) -> Vec<Vec<String>> {
 }
 
 pub(super) fn damped_rows(sys: &System) -> Result<Vec<Vec<String>>> {
-    let d = in_model(&sys.name, damped_modes(sys))?;
+    let d = crate::commands::damped(&sys.name, sys)?;
     Ok(d.modes
         .iter()
         .map(crate::commands::modes::damped_row)
@@ -149,7 +149,7 @@ pub(super) fn responses_section(args: &ReportArgs, sys: &System) -> Result<Strin
     use figures::response::{Curves, figure};
     let f = in_model(&args.model, grid(0.3, 20.0, 300, Spacing::Log))?;
     let natural = |s: &System| -> Result<Vec<f64>> {
-        Ok(in_model(&s.name, undamped_modes(s))?
+        Ok(crate::commands::undamped(&s.name, s)?
             .modes
             .iter()
             .filter(|m| m.kind == ModeKind::Elastic)
@@ -199,7 +199,7 @@ pub(super) fn compare_section(args: &ReportArgs) -> Result<String> {
     let mut s = String::from("<section id=\"compare\"><h2>Compared models</h2>\n");
     for spec in &args.compare {
         let (_, sys) = load(spec)?;
-        let modes = in_model(spec, undamped_modes(&sys))?;
+        let modes = crate::commands::undamped(spec, &sys)?;
         let (head, rows) = frequency_rows(spec, &sys, &modes);
         let _ = writeln!(s, "<h3><code>{}</code></h3>", esc(spec));
         s.push_str(&table(
