@@ -63,8 +63,7 @@ fn main() -> ExitCode {
             {
                 return ExitCode::SUCCESS;
             }
-            let message = format!("{err:#}").replace('\n', " ");
-            eprintln!("bodyvib: error: {message}");
+            eprintln!("bodyvib: error: {}", words::one_line(&err));
             ExitCode::FAILURE
         }
     }

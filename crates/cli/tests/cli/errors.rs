@@ -798,3 +798,23 @@ z = { stiffness = 1e-9 }
         frf.stderr
     );
 }
+
+#[test]
+fn huge_numbers_are_written_short_and_causes_once() {
+    // Rust writes 1e300 as a 1 and 300 zeros; messages give it as typed.
+    let run = bodyvib(&["frf", "seated7", "--to", "1e300"]);
+    let m = run.error_with(&["frequency 1e300 Hz"]);
+    assert!(!m.contains("0000000000"), "{m}");
+    // A full disk names the file and says why once.
+    #[cfg(target_os = "linux")]
+    {
+        let corpus = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/corpus/records/time-units.csv"
+        );
+        let run = bodyvib(&["evaluate", corpus, "--export-weighted", "/dev/full"]);
+        let m = run.error_with(&["/dev/full: cannot write: "]);
+        let why = std::io::Error::from_raw_os_error(28).to_string(); // ENOSPC
+        assert_eq!(m.matches(why.as_str()).count(), 1, "{m}");
+    }
+}
