@@ -10,6 +10,11 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// A further folder that model files may attach files from (repeatable).
+    /// Without it, only presets and files in the attaching file's folder or
+    /// below.
+    #[arg(long = "models-dir", value_name = "DIR", global = true)]
+    pub models_dir: Vec<std::path::PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]

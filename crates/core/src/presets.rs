@@ -7,9 +7,23 @@ use std::path::Path;
 use crate::model::attach::{Files, ReadError, Resolve, Resolved, read_model_file};
 use crate::model::{Model, ModelError, ModelErrorKind};
 
-/// Attachments by preset name first, else by file ([`Files`]).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Library;
+/// Attachments by preset name first, else by file ([`Files`]: the
+/// attaching file's folder or below, and any further folders named).
+#[derive(Debug, Clone, Default)]
+pub struct Library {
+    /// Where files may be attached from.
+    pub files: Files,
+}
+
+impl Library {
+    /// Presets, and files under the attaching file's folder or under one of
+    /// `folders` (the command line's `--models-dir`).
+    pub fn with_folders(folders: Vec<std::path::PathBuf>) -> Library {
+        Library {
+            files: Files { folders },
+        }
+    }
+}
 
 impl Resolve for Library {
     fn resolve(&self, spec: &str, from: &str) -> Result<Resolved, ReadError> {
@@ -20,7 +34,7 @@ impl Resolve for Library {
             }),
             // A preset attaches presets only.
             None if from.starts_with("preset ") => Err(ReadError::NotFound(spec.to_string())),
-            None => Files::default().resolve(spec, from),
+            None => self.files.resolve(spec, from),
         }
     }
 }
@@ -35,6 +49,15 @@ impl Model {
     /// device, FIFO or directory, or too large), and those of
     /// [`Model::from_toml`].
     pub fn from_path(path: &Path) -> Result<Model, ModelError> {
+        Model::from_path_with(path, &Library::default())
+    }
+
+    /// As [`Model::from_path`], attachments resolved by `resolve` (e.g. a
+    /// [`Library`] with further folders).
+    ///
+    /// # Errors
+    /// As [`Model::from_path`].
+    pub fn from_path_with(path: &Path, resolve: &dyn Resolve) -> Result<Model, ModelError> {
         let origin = path.display().to_string();
         let text = read_model_file(path).map_err(|e| {
             let reason = match e {
@@ -49,7 +72,7 @@ impl Model {
             };
             ModelError::new(&origin, ModelErrorKind::Io(reason))
         })?;
-        Model::from_toml(&text, &origin)
+        Model::from_toml_with(&text, &origin, resolve)
     }
 
     /// Parses a model from TOML text; `origin` names it in messages (and,
@@ -69,7 +92,7 @@ impl Model {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn from_toml(text: &str, origin: &str) -> Result<Model, ModelError> {
-        Model::from_toml_with(text, origin, &Library)
+        Model::from_toml_with(text, origin, &Library::default())
     }
 }
 
@@ -143,12 +166,20 @@ pub fn preset(name: &str) -> Option<&'static Preset> {
 /// [`ModelError`] for a file that cannot be read or is not a valid model,
 /// located by file, line and column.
 pub fn load(spec: &str) -> Result<Model, ModelError> {
+    load_with(spec, &Library::default())
+}
+
+/// As [`load`], a file's attachments resolved by `library`.
+///
+/// # Errors
+/// As [`load`].
+pub fn load_with(spec: &str, library: &Library) -> Result<Model, ModelError> {
     if let Some(p) = preset(spec) {
         return p.model();
     }
     let path = Path::new(spec);
     if path.exists() {
-        return Model::from_path(path);
+        return Model::from_path_with(path, library);
     }
     let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
     Err(ModelError::new(

@@ -14,7 +14,16 @@ use bodyvib_core::{Model, System, presets};
 
 use crate::args::{Cli, Command};
 
+/// Where attachments may come from, set once from `--models-dir`.
+static LIBRARY: std::sync::OnceLock<presets::Library> = std::sync::OnceLock::new();
+
 pub fn run(cli: Cli) -> Result<()> {
+    for dir in &cli.models_dir {
+        if !dir.is_dir() {
+            anyhow::bail!("--models-dir {}: no such folder", dir.display());
+        }
+    }
+    let _ = LIBRARY.set(presets::Library::with_folders(cli.models_dir.clone()));
     match cli.command {
         Command::Models => inspect::models(),
         Command::Check { model } => inspect::check(&model),
@@ -44,12 +53,34 @@ pub fn run(cli: Cli) -> Result<()> {
 
 /// Loads and assembles MODEL (a preset or a path).
 pub fn load(spec: &str) -> Result<(Model, System)> {
-    let model = presets::load(spec)?;
+    let model = match LIBRARY.get() {
+        Some(library) => presets::load_with(spec, library),
+        None => presets::load(spec),
+    }
+    .map_err(|e| {
+        if refused_outside(&e) {
+            anyhow::anyhow!("{e}, or name its folder with --models-dir")
+        } else {
+            e.into()
+        }
+    })?;
     let system = model.assemble()?;
     for w in model.warnings() {
         eprintln!("bodyvib: warning: {w}");
     }
     Ok((model, system))
+}
+
+/// An attachment refused for leaving the attaching file's folder, at any
+/// depth of attachment.
+fn refused_outside(e: &bodyvib_core::ModelError) -> bool {
+    use bodyvib_core::model::ModelErrorKind;
+    use bodyvib_core::model::attach::ReadError;
+    match &e.kind {
+        ModelErrorKind::AttachRefused(ReadError::Outside { .. }) => true,
+        ModelErrorKind::Attached(inner) => refused_outside(inner),
+        _ => false,
+    }
 }
 
 /// Coordinates from which a model's dense eigen-solutions take long enough

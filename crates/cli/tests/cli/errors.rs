@@ -818,3 +818,46 @@ fn huge_numbers_are_written_short_and_causes_once() {
         assert_eq!(m.matches(why.as_str()).count(), 1, "{m}");
     }
 }
+
+#[test]
+fn models_dir_names_a_further_folder_for_attachments() {
+    let dir = Dir::new();
+    let lib = dir.path().join("lib");
+    let own = dir.path().join("own");
+    std::fs::create_dir_all(&lib).unwrap();
+    std::fs::create_dir_all(&own).unwrap();
+    let seated7 = bodyvib_core::presets::preset("seated7").unwrap().text;
+    std::fs::write(lib.join("occupant.toml"), seated7).unwrap();
+    let seat = own.join("seat.toml");
+    std::fs::write(
+        &seat,
+        "format = \"bodyvib-model/1\"\ninputs = [ { name = \"seat\", symbol = \"q0\" } ]\n\
+         [[attach]]\nmodel = \"occupant.toml\"\nprefix = \"o\"\ninputs = { seat = \"q0\" }\n",
+    )
+    .unwrap();
+    let seat = seat.to_str().unwrap();
+    // Not in the file's folder: not found there, and no other folder named.
+    bodyvib(&["check", seat]).error_with(&["occupant.toml"]);
+    let ok = bodyvib(&["check", seat, "--models-dir", lib.to_str().unwrap()]);
+    assert!(ok.ok().contains("7 coordinates"), "{}", ok.stdout);
+    // A path that leaves the folder says how to allow it.
+    let up = own.join("up.toml");
+    std::fs::write(
+        &up,
+        "format = \"bodyvib-model/1\"\ninputs = [ { name = \"seat\", symbol = \"q0\" } ]\n\
+         [[attach]]\nmodel = \"../lib/occupant.toml\"\nprefix = \"o\"\ninputs = { seat = \"q0\" }\n",
+    )
+    .unwrap();
+    bodyvib(&["check", up.to_str().unwrap()])
+        .error_with(&["is outside the folder", "--models-dir"]);
+    let ok = bodyvib(&[
+        "modes",
+        up.to_str().unwrap(),
+        "--models-dir",
+        lib.to_str().unwrap(),
+    ]);
+    assert!(ok.success(), "{}", ok.stderr);
+    let missing = dir.path().join("nowhere");
+    bodyvib(&["check", seat, "--models-dir", missing.to_str().unwrap()])
+        .error_with(&["--models-dir", "no such folder"]);
+}
