@@ -73,6 +73,9 @@ pub fn check(spec: &str) -> Result<()> {
             unused.join(", ")
         ));
     }
+    if let Some(w) = implausible(&modes) {
+        out.push_str(&format!("  warning: {w}\n"));
+    }
     let count = |k: ModeKind| modes.modes.iter().filter(|m| m.kind == k).count();
     if count(ModeKind::RigidBody) > 0 {
         out.push_str(&format!(
@@ -101,6 +104,28 @@ pub fn check(spec: &str) -> Result<()> {
         modes.modes.len()
     ));
     emit(None, &out)
+}
+
+/// Natural frequencies of seated people, seats and vehicles lie between
+/// about 0.1 Hz (a soft suspension's heave, the paper model's slowest
+/// pitch, 0.43 Hz) and some 100 Hz (local modes of the head and spine);
+/// a mode far outside usually means a unit entered wrong (N/m for kN/m,
+/// g for kg).
+const PLAUSIBLE_HZ: (f64, f64) = (0.1, 200.0);
+
+/// A warning when an elastic mode lies outside [`PLAUSIBLE_HZ`].
+fn implausible(modes: &bodyvib_core::modal::Modes) -> Option<String> {
+    let (lo, hi) = PLAUSIBLE_HZ;
+    let outside: Vec<String> = (modes.modes.iter().enumerate())
+        .filter(|(_, m)| m.kind == ModeKind::Elastic && !(lo..=hi).contains(&m.frequency_hz))
+        .map(|(i, m)| format!("mode {} at {} Hz", i + 1, num(m.frequency_hz, 4)))
+        .collect();
+    (!outside.is_empty()).then(|| {
+        format!(
+            "{} outside {lo} to {hi} Hz, where people, seats and vehicles have theirs: is a value in the wrong unit (N/m for kN/m, g for kg)?",
+            outside.join(", ")
+        )
+    })
 }
 
 pub fn show(spec: &str, format: ShowFormat, output: Option<&Path>) -> Result<()> {

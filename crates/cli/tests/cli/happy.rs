@@ -578,3 +578,43 @@ fn frf_selects_outputs_in_the_order_given() {
         "{header}"
     );
 }
+
+#[test]
+fn check_warns_of_a_stiffness_in_the_wrong_unit() {
+    // A seat stiffness a million times too large: with k1 ≫ kt1 the high
+    // mode has ω² = k1 (M⁻¹)₁₁, and M = [[m1, m1 r1], [m1 r1, m1 r1² + I1]]
+    // gives (M⁻¹)₁₁ = 1/m1 + r1²/I1 = 0.1 + 0.04/0.5 = 0.18 /kg: 2135 Hz.
+    let dir = Dir::new();
+    let path = dir.write("stiff.toml", &variant(&[("k1 = 1000.0", "k1 = 1e9")]));
+    let run = bodyvib(&["check", path.to_str().unwrap()]);
+    let line = run
+        .ok()
+        .lines()
+        .find(|l| l.starts_with("  warning: mode"))
+        .unwrap_or_else(|| panic!("no warning:\n{}", run.stdout));
+    assert!(
+        line.contains("outside 0.1 to 200 Hz") && line.contains("kN/m"),
+        "{line}"
+    );
+    let f: f64 = line
+        .split(" at ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let exact = (1e9f64 * 0.18).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((f / exact - 1.0).abs() < 0.01, "{f} against {exact}");
+    // No built-in model has a mode there.
+    for p in bodyvib_core::presets::PRESETS {
+        let run = bodyvib(&["check", p.name]);
+        assert!(
+            !run.ok().contains("warning: mode"),
+            "{}: {}",
+            p.name,
+            run.stdout
+        );
+    }
+}
