@@ -1559,3 +1559,50 @@ fn overflowing_values_are_an_error_not_a_verdict() {
         );
     }
 }
+
+#[test]
+fn ignored_channels_and_a_bare_duration_are_said() {
+    let dir = Dir::new();
+    let fs = 1000.0;
+    let x: Vec<f64> = (0..20_000)
+        .map(|k| (2.0 * PI * 5.0 * k as f64 / fs).sin())
+        .collect();
+    // Four channels, two named: the other two are said, and the two are
+    // evaluated as if alone.
+    let wav = wav_f32(&dir, "four.wav", &[&x, &x, &x, &x]);
+    let run = bodyvib(&[
+        "evaluate".as_ref(),
+        wav.as_os_str(),
+        "--columns".as_ref(),
+        "x,z".as_ref(),
+    ]);
+    assert!(run.success(), "{}", run.stderr);
+    assert!(
+        run.stderr.lines().any(|l| l
+            .ends_with("channels 3, 4 not evaluated (no axis is given for them; see --columns)")),
+        "{}",
+        run.stderr
+    );
+    // `--duration 8` is 8 s, shorter than the 20 s record: said, with the
+    // form for hours; `8h` is quiet.
+    let csv = dir.write(
+        "long.csv",
+        &std::iter::once("t,z\n".to_string())
+            .chain(
+                x.iter()
+                    .enumerate()
+                    .map(|(k, v)| format!("{},{v}\n", k as f64 / fs)),
+            )
+            .collect::<String>(),
+    );
+    let csv = csv.to_str().unwrap();
+    let run = bodyvib(&["evaluate", csv, "--duration", "8"]);
+    assert!(run.success(), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("--duration 8 is 8 s (a bare number is seconds), shorter than the record's 20.00 s: for hours write 8h"),
+        "{}",
+        run.stderr
+    );
+    bodyvib(&["evaluate", csv, "--duration", "8h"]).ok();
+    bodyvib(&["evaluate", csv, "--duration", "60"]).ok();
+}

@@ -75,6 +75,10 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         let at = |e: ExposureError| anyhow!("{name}: {}", crate::words::exposure(&e, "--fs"));
         let mut source = open(path, &read).map_err(at)?;
         let axes = plan_axes(source.channels(), context, &choice).map_err(at)?;
+        // Not when the user chose the axes by name (`--axis`, `--columns z=az`).
+        if choice.axis.is_none() && !choice.columns.iter().any(|c| c.contains('=')) {
+            warn_unused(&name, source.channels(), &axes);
+        }
         let mut progress = Progress::new(&name);
         let mut update = |d, t| progress.update(d, t);
         let result = match &args.export_weighted {
@@ -97,6 +101,9 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
                 result
             }
         };
+        if let (Some(given), Some(&d)) = (args.duration.get(i), durations.get(i)) {
+            warn_bare_duration(&name, given, d, &result);
+        }
         records.push((result, durations.get(i).copied()));
     }
     let files: Vec<String> = args.files.iter().map(|p| p.display().to_string()).collect();
@@ -120,6 +127,43 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         ShowFormat::Table => to_table(&report, &files),
     };
     emit(args.out.output.as_deref(), &text).context("evaluate")
+}
+
+/// Channels of a record that no axis evaluates are said, not dropped
+/// silently (a WAV's extra channels under `--columns x,z`, a CSV column
+/// that names no axis).
+fn warn_unused(name: &str, channels: &[String], axes: &[bodyvib_exposure::evaluate::AxisSpec]) {
+    let unused: Vec<&str> = (channels.iter().enumerate())
+        .filter(|(i, _)| axes.iter().all(|a| a.channel != *i))
+        .map(|(_, c)| c.as_str())
+        .collect();
+    if !unused.is_empty() {
+        eprintln!(
+            "bodyvib: warning: {name}: {} {} not evaluated (no axis is given for {}; see --columns)",
+            if unused.len() == 1 {
+                "channel"
+            } else {
+                "channels"
+            },
+            unused.join(", "),
+            if unused.len() == 1 { "it" } else { "them" },
+        );
+    }
+}
+
+/// A bare number given to `--duration` is seconds; one shorter than the
+/// record itself was most likely meant in hours.
+fn warn_bare_duration(name: &str, given: &str, exposure_s: f64, axes: &[AxisResult]) {
+    let measured = axes
+        .iter()
+        .map(|a| a.weighted.duration_s)
+        .fold(0.0, f64::max);
+    if given.trim().parse::<f64>().is_ok() && exposure_s < measured {
+        eprintln!(
+            "bodyvib: warning: {name}: --duration {given} is {given} s (a bare number is seconds), shorter than the record's {} s: for hours write {given}h",
+            crate::table::num(measured, 4)
+        );
+    }
 }
 
 /// The default evaluation (ISO 2631-1 health, every axis the file's
