@@ -30,7 +30,7 @@ pub enum ExposureError {
     #[error("cannot read the file: {0}")]
     Io(String),
     /// A device, FIFO or directory where a record file is expected.
-    #[error("not a regular file (a device, FIFO or directory)")]
+    #[error("not a regular file (a device, FIFO or directory; `-` reads standard input)")]
     NotRegular,
     /// The record holds no samples.
     #[error("the record holds no samples")]

@@ -186,13 +186,13 @@ fn records_must_be_regular_files_with_bounded_lines() {
     says(
         open(&dir, &read).map(|_| ()),
         ExposureError::NotRegular,
-        "not a regular file (a device, FIFO or directory)",
+        "not a regular file (a device, FIFO or directory; `-` reads standard input)",
     );
     #[cfg(unix)]
     says(
         open(std::path::Path::new("/dev/zero"), &read).map(|_| ()),
         ExposureError::NotRegular,
-        "not a regular file (a device, FIFO or directory)",
+        "not a regular file (a device, FIFO or directory; `-` reads standard input)",
     );
     // A 2 MiB line: refused once it passes 1 MiB, not read into memory whole.
     let long = dir.join("long.csv");

@@ -1606,3 +1606,38 @@ fn ignored_channels_and_a_bare_duration_are_said() {
     bodyvib(&["evaluate", csv, "--duration", "8h"]).ok();
     bodyvib(&["evaluate", csv, "--duration", "60"]).ok();
 }
+
+#[test]
+fn a_record_streams_from_standard_input() {
+    use std::io::Write;
+    // The same 5 Hz sine from a file and from a pipe: the same a_w.
+    let dir = Dir::new();
+    let fs = 1000.0;
+    let text: String = std::iter::once("t,z\n".to_string())
+        .chain((0..5000).map(|k| {
+            format!(
+                "{},{}\n",
+                k as f64 / fs,
+                (2.0 * PI * 5.0 * k as f64 / fs).sin()
+            )
+        }))
+        .collect();
+    let file = dir.write("sine.csv", &text);
+    let from_file = bodyvib(&["evaluate", file.to_str().unwrap(), "--format", "json"]).json();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_bodyvib"))
+        .args(["evaluate", "-", "--format", "json"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
+    assert!(out.status.success());
+    let piped: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(piped["axes"][0]["a_w"], from_file["axes"][0]["a_w"]);
+    assert_eq!(piped["records"][0]["file"], "-");
+    // A device named as a file is refused, pointing to `-`.
+    bodyvib(&["evaluate", "/dev/zero", "--fs", "1000"]).error_with(&["`-` reads standard input"]);
+}

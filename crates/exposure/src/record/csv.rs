@@ -22,7 +22,7 @@ const READ_AHEAD: usize = 4096;
 
 /// A CSV record.
 pub struct CsvSource {
-    reader: csv::Reader<Counting<BufReader<File>>>,
+    reader: csv::Reader<Counting<BufReader<Input>>>,
     record: csv::ByteRecord,
     channels: Vec<String>,
     /// Index of each channel's column.
@@ -102,6 +102,9 @@ impl<R: Read> Read for Counting<R> {
     }
 }
 
+/// What a CSV record is read from: a file, or standard input.
+type Input = Box<dyn Read + Send>;
+
 fn io(e: impl std::fmt::Display) -> ExposureError {
     ExposureError::Io(e.to_string())
 }
@@ -129,20 +132,29 @@ impl CsvSource {
         super::regular(path)?;
         let file = File::open(path).map_err(io)?;
         let total_bytes = file.metadata().ok().map(|m| m.len());
-        let counting = Counting {
-            inner: BufReader::with_capacity(1 << 16, file),
+        Self::from_reader(Box::new(file), total_bytes, options)
+    }
+
+    /// Reads a CSV record from standard input, streaming (a pipe from a
+    /// logger, `-` on the command line); as [`CsvSource::open`] otherwise.
+    ///
+    /// # Errors
+    /// As [`CsvSource::open`], but a device or pipe is what it reads.
+    pub fn stdin(options: &ReadOptions) -> Result<Self, ExposureError> {
+        Self::from_reader(Box::new(std::io::stdin()), None, options)
+    }
+
+    fn from_reader(
+        input: Input,
+        total_bytes: Option<u64>,
+        options: &ReadOptions,
+    ) -> Result<Self, ExposureError> {
+        let input = Counting {
+            inner: BufReader::with_capacity(1 << 16, input),
             count: Default::default(),
             since_break: 0,
             line: 0,
         };
-        Self::from_reader(counting, total_bytes, options)
-    }
-
-    fn from_reader(
-        input: Counting<BufReader<File>>,
-        total_bytes: Option<u64>,
-        options: &ReadOptions,
-    ) -> Result<Self, ExposureError> {
         let mut reader = csv::ReaderBuilder::new()
             .comment(Some(b'#'))
             .trim(csv::Trim::All)

@@ -58,6 +58,9 @@ pub trait Source: Send {
 
 /// Opens `path` as WAV (by its `.wav` extension) or else as CSV.
 ///
+/// The path `-` is standard input, read as CSV as it arrives
+/// ([`CsvSource::stdin`]); a device or FIFO given by name is refused.
+///
 /// # Errors
 /// As [`WavSource::open`] for a `.wav` or `.wave` path (any case), else as
 /// [`CsvSource::open`]: in short [`ExposureError::Io`] for a file that
@@ -103,6 +106,9 @@ pub trait Source: Send {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn open(path: &Path, options: &ReadOptions) -> Result<Box<dyn Source>, ExposureError> {
+    if path.as_os_str() == "-" {
+        return Ok(Box::new(CsvSource::stdin(options)?));
+    }
     let is_wav = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("wav") || e.eq_ignore_ascii_case("wave"));
