@@ -37,6 +37,7 @@ pub mod modal;
 pub mod model;
 pub mod multibody;
 pub mod presets;
+pub mod reference;
 pub mod sim;
 pub mod sweep;
 pub mod system;
