@@ -22,7 +22,7 @@
 use faer::c64;
 
 /// A published curve: what it is, where it comes from, where it holds.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct Reference {
     /// Its name on the command line (`iso5982-stht`).
     pub name: &'static str,
