@@ -32,6 +32,7 @@ assert!((modes.modes[0].omega_rad_s - 2.724).abs() < 1e-3);
 mod assemble;
 pub mod error;
 pub mod expr;
+pub mod fit;
 pub mod frf;
 pub mod modal;
 pub mod model;

@@ -1,0 +1,9 @@
+//! Identification: fitting a model's parameters to measured responses.
+//!
+//! So far: the sensitivities of the frequency response to parameter
+//! factors ([`sensitivity`]), which a least-squares fit needs as its
+//! Jacobian.
+
+pub mod sensitivity;
+
+pub use sensitivity::{Sensitivity, SensitivityError, sensitivity};

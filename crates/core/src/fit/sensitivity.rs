@@ -1,0 +1,266 @@
+//! Derivatives of the frequency response with respect to parameter factors.
+//!
+//! Parameter i is pᵢ = xᵢ·pᵢ⁰ (a factor on its value in the model, as in
+//! `sweep --vary`). At s = jω the coordinates solve D Q = −b with
+//! D = K + sC + s²M and b = B e, B = Kqu + sCqu + s²Mqu (frf/plan.rs), the
+//! force of the inputs on the body is F = eᵀBuu e + bᵀQ and an output is
+//! y = cᵀQ + dᵀe. Differentiating,
+//!
+//! ```text
+//! ∂Q/∂xᵢ = −D⁻¹ (∂b/∂xᵢ + ∂D/∂xᵢ Q)
+//! ∂F/∂xᵢ = eᵀ ∂Buu/∂xᵢ e + (∂b/∂xᵢ)ᵀ Q + bᵀ ∂Q/∂xᵢ
+//! ∂y/∂xᵢ = (∂c/∂xᵢ)ᵀ Q + cᵀ ∂Q/∂xᵢ + (∂d/∂xᵢ)ᵀ e
+//! ```
+//!
+//! with one factorisation of D a frequency for all parameters. The
+//! derivatives of the assembled matrices and output gains, ∂X/∂xᵢ, come
+//! from assembling at xᵢ = 1 ± h: stiffness, damping and mass parameters
+//! enter Lagrange's equations linearly, so this is exact to rounding for
+//! them (the sweep's affine parts measure the same), and second-order
+//! accurate for a parameter that enters otherwise (a length in a moment
+//! arm).
+
+use faer::{Mat, c64};
+
+use crate::error::AnalysisError;
+use crate::frf::{Excitation, check_list, excitation_vector};
+use crate::model::{Model, ModelError};
+use crate::system::System;
+
+/// Relative step of the parameter factors for the matrices' derivatives.
+const STEP: f64 = 1e-4;
+
+/// The frequency response and its derivatives with respect to the factors
+/// of some parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sensitivity {
+    /// The parameters, by name, in the order of the derivatives.
+    pub parameters: Vec<String>,
+    /// Frequencies (Hz).
+    pub frequency_hz: Vec<f64>,
+    /// Force of the inputs on the body per unit input displacement (N/m),
+    /// at each frequency (as [`FrequencyResponse::force`](crate::frf::FrequencyResponse)).
+    pub force: Vec<c64>,
+    /// ∂force/∂xᵢ: one row a parameter, one entry a frequency.
+    pub d_force: Vec<Vec<c64>>,
+    /// Each output's displacement ratio (the transmissibility) at each frequency.
+    pub outputs: Vec<Vec<c64>>,
+    /// ∂output/∂xᵢ: `d_outputs[i][o][k]` for parameter i, output o, frequency k.
+    pub d_outputs: Vec<Vec<Vec<c64>>>,
+}
+
+/// Blocks and output gains of one assembly, as plain matrices.
+struct Parts {
+    k: Mat<f64>,
+    c: Mat<f64>,
+    m: Mat<f64>,
+    kqu: Mat<f64>,
+    cqu: Mat<f64>,
+    mqu: Mat<f64>,
+    kuu: Mat<f64>,
+    cuu: Mat<f64>,
+    muu: Mat<f64>,
+    gains: Vec<Vec<f64>>,
+    input_gains: Vec<Vec<f64>>,
+}
+
+impl Parts {
+    fn of(sys: &System) -> Parts {
+        Parts {
+            k: sys.stiffness.qq.clone(),
+            c: sys.damping.qq.clone(),
+            m: sys.mass.qq.clone(),
+            kqu: sys.stiffness.qu.clone(),
+            cqu: sys.damping.qu.clone(),
+            mqu: sys.mass.qu.clone(),
+            kuu: sys.stiffness.uu.clone(),
+            cuu: sys.damping.uu.clone(),
+            muu: sys.mass.uu.clone(),
+            gains: sys
+                .outputs
+                .iter()
+                .map(|o| o.coordinate_gains.clone())
+                .collect(),
+            input_gains: sys.outputs.iter().map(|o| o.input_gains.clone()).collect(),
+        }
+    }
+
+    /// (a − b) / w, entry by entry.
+    fn difference(a: &Parts, b: &Parts, w: f64) -> Parts {
+        let mat = |x: &Mat<f64>, y: &Mat<f64>| {
+            Mat::from_fn(x.nrows(), x.ncols(), |i, j| (x[(i, j)] - y[(i, j)]) / w)
+        };
+        let vecs = |x: &[Vec<f64>], y: &[Vec<f64>]| -> Vec<Vec<f64>> {
+            x.iter()
+                .zip(y)
+                .map(|(u, v)| u.iter().zip(v).map(|(p, q)| (p - q) / w).collect())
+                .collect()
+        };
+        Parts {
+            k: mat(&a.k, &b.k),
+            c: mat(&a.c, &b.c),
+            m: mat(&a.m, &b.m),
+            kqu: mat(&a.kqu, &b.kqu),
+            cqu: mat(&a.cqu, &b.cqu),
+            mqu: mat(&a.mqu, &b.mqu),
+            kuu: mat(&a.kuu, &b.kuu),
+            cuu: mat(&a.cuu, &b.cuu),
+            muu: mat(&a.muu, &b.muu),
+            gains: vecs(&a.gains, &b.gains),
+            input_gains: vecs(&a.input_gains, &b.input_gains),
+        }
+    }
+
+    /// D(s), b(s) = B(s) e and eᵀBuu(s)e.
+    fn at(&self, s: c64, e: &[f64]) -> (Mat<c64>, Vec<c64>, c64) {
+        let n = self.k.nrows();
+        let d = Mat::from_fn(n, n, |i, j| {
+            c64::new(self.k[(i, j)], 0.0) + s * self.c[(i, j)] + s * s * self.m[(i, j)]
+        });
+        let b = (0..n)
+            .map(|i| {
+                (0..e.len())
+                    .map(|j| {
+                        (c64::new(self.kqu[(i, j)], 0.0)
+                            + s * self.cqu[(i, j)]
+                            + s * s * self.mqu[(i, j)])
+                            * e[j]
+                    })
+                    .sum()
+            })
+            .collect();
+        let uu = (0..e.len())
+            .flat_map(|i| (0..e.len()).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                (c64::new(self.kuu[(i, j)], 0.0) + s * self.cuu[(i, j)] + s * s * self.muu[(i, j)])
+                    * (e[i] * e[j])
+            })
+            .sum();
+        (d, b, uu)
+    }
+}
+
+fn assembled(model: &Model, factors: &[f64]) -> Result<System, ModelError> {
+    model.assemble_with(&model.parameter_values_scaled(factors)?)
+}
+
+/// Why a sensitivity could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SensitivityError {
+    /// The model did not assemble (at its values or a step away).
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The frequencies, the excitation or a singular D(s).
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
+    /// No parameter of that name.
+    #[error("no parameter `{0}` in the model")]
+    UnknownParameter(String),
+}
+
+/// The frequency response of `model` to `excitation` at `frequencies_hz`
+/// and its derivatives with respect to the factors on `parameters` (at
+/// factor 1, the model's values).
+///
+/// # Errors
+/// [`SensitivityError::UnknownParameter`] for a name that is no parameter;
+/// [`SensitivityError::Model`] when the model does not assemble;
+/// [`SensitivityError::Analysis`] for a bad frequency list or excitation
+/// (as `frequency_response`) or a singular D(s).
+///
+/// # Example
+/// ```
+/// use bodyvib_core::fit::sensitivity;
+/// use bodyvib_core::frf::Excitation;
+/// let model = bodyvib_core::presets::load("seated7")?;
+/// let s = sensitivity(&model, &["k1z", "c1z"], &Excitation::All, &[2.0, 5.0])?;
+/// assert_eq!(s.d_force.len(), 2);
+/// assert_eq!(s.d_outputs[0].len(), s.outputs.len());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn sensitivity(
+    model: &Model,
+    parameters: &[&str],
+    excitation: &Excitation,
+    frequencies_hz: &[f64],
+) -> Result<Sensitivity, SensitivityError> {
+    check_list(frequencies_hz)?;
+    let index: Vec<usize> = parameters
+        .iter()
+        .map(|name| {
+            model
+                .parameters
+                .iter()
+                .position(|p| p.name == *name)
+                .ok_or_else(|| SensitivityError::UnknownParameter(name.to_string()))
+        })
+        .collect::<Result<_, _>>()?;
+    let sys = model.assemble()?;
+    let (e, _) = excitation_vector(&sys, excitation)?;
+    let base = Parts::of(&sys);
+    let count = model.parameters.len();
+    let mut derivatives = Vec::with_capacity(index.len());
+    for &i in &index {
+        let mut factors = vec![1.0; count];
+        factors[i] = 1.0 + STEP;
+        let up = Parts::of(&assembled(model, &factors)?);
+        factors[i] = 1.0 - STEP;
+        let down = Parts::of(&assembled(model, &factors)?);
+        derivatives.push(Parts::difference(&up, &down, 2.0 * STEP));
+    }
+    let n = sys.n();
+    let outs = sys.outputs.len();
+    let mut out = Sensitivity {
+        parameters: parameters.iter().map(|p| p.to_string()).collect(),
+        frequency_hz: frequencies_hz.to_vec(),
+        force: Vec::new(),
+        d_force: vec![Vec::new(); index.len()],
+        outputs: vec![Vec::new(); outs],
+        d_outputs: vec![vec![Vec::new(); outs]; index.len()],
+    };
+    let dot = |a: &[c64], b: &[c64]| -> c64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
+    let real_dot = |a: &[f64], b: &[c64]| -> c64 { a.iter().zip(b).map(|(x, y)| y * *x).sum() };
+    for &f in frequencies_hz {
+        let s = c64::new(0.0, 2.0 * std::f64::consts::PI * f);
+        let (d, b, uu) = base.at(s, &e);
+        let minus_b = Mat::from_fn(n, 1, |i, _| -b[i]);
+        let q = bodyvib_linalg::solve(d.as_ref(), minus_b.as_ref())
+            .map_err(|_| AnalysisError::Singular(f))?;
+        let q: Vec<c64> = (0..n).map(|i| q[(i, 0)]).collect();
+        out.force.push(uu + dot(&b, &q));
+        for (o, column) in out.outputs.iter_mut().enumerate() {
+            column.push(
+                real_dot(&base.gains[o], &q)
+                    + base.input_gains[o]
+                        .iter()
+                        .zip(&e)
+                        .map(|(g, e)| g * e)
+                        .sum::<f64>(),
+            );
+        }
+        // All parameters' right-hand sides −(∂b + ∂D Q) in one solve.
+        let parts: Vec<(Mat<c64>, Vec<c64>, c64)> =
+            derivatives.iter().map(|p| p.at(s, &e)).collect();
+        let rhs = Mat::from_fn(n, parts.len(), |r, i| {
+            let (dd, db, _) = &parts[i];
+            -(db[r] + (0..n).map(|c| dd[(r, c)] * q[c]).sum::<c64>())
+        });
+        let dq = bodyvib_linalg::solve(d.as_ref(), rhs.as_ref())
+            .map_err(|_| AnalysisError::Singular(f))?;
+        for (i, (p, (_, db, duu))) in derivatives.iter().zip(&parts).enumerate() {
+            let dqi: Vec<c64> = (0..n).map(|r| dq[(r, i)]).collect();
+            out.d_force[i].push(duu + dot(db, &q) + dot(&b, &dqi));
+            for o in 0..outs {
+                let dy = real_dot(&p.gains[o], &q)
+                    + real_dot(&base.gains[o], &dqi)
+                    + p.input_gains[o]
+                        .iter()
+                        .zip(&e)
+                        .map(|(g, e)| g * e)
+                        .sum::<f64>();
+                out.d_outputs[i][o].push(dy);
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,120 @@
+//! The response sensitivities of `fit::sensitivity` against two other
+//! methods: the response itself against `frequency_response` (the modal
+//! plan), and each derivative against central differences of
+//! direct solves with the factor moved by ±10⁻⁴ — for stiffness,
+//! damping and mass parameters (exact through the linear dependence) and
+//! for lengths that enter the moment arms and the outputs' gains.
+
+use bodyvib_core::fit::{SensitivityError, sensitivity};
+use bodyvib_core::frf::{
+    Complex, Excitation, FrequencyResponse, Plan, excitation_vector, frequency_response, respond,
+};
+use bodyvib_core::model::Model;
+
+fn response(model: &Model, factors: &[f64], f: &[f64]) -> FrequencyResponse {
+    let sys = model
+        .assemble_with(&model.parameter_values_scaled(factors).unwrap())
+        .unwrap();
+    frequency_response(&sys, &Excitation::All, f).unwrap()
+}
+
+/// The same by direct solves at each frequency: differences of the modal
+/// plan's values carry its rounding divided by the step.
+fn direct(model: &Model, factors: &[f64], f: &[f64]) -> FrequencyResponse {
+    let sys = model
+        .assemble_with(&model.parameter_values_scaled(factors).unwrap())
+        .unwrap();
+    let (e, label) = excitation_vector(&sys, &Excitation::All).unwrap();
+    respond(&sys, &Plan::direct(&sys, &e), label, f).unwrap()
+}
+
+fn close(a: Complex, b: Complex, scale: f64, tol: f64) -> bool {
+    (a - b).norm() <= tol * scale
+}
+
+fn check(preset: &str, names: &[&str]) {
+    let model = bodyvib_core::presets::load(preset).unwrap();
+    let f = [0.5, 1.3, 3.0, 4.5, 6.0, 9.0, 15.0];
+    let s = sensitivity(&model, names, &Excitation::All, &f).unwrap();
+    let r = response(&model, &[], &f);
+    let scale = |v: &[Complex]| v.iter().fold(1e-300f64, |m, z| m.max(z.norm()));
+    let fs = scale(&r.force);
+    for (k, z) in s.force.iter().enumerate() {
+        assert!(
+            close(*z, r.force[k], fs, 1e-9),
+            "{preset}: force at {} Hz: {z} against {}",
+            f[k],
+            r.force[k]
+        );
+    }
+    for (o, out) in r.outputs.iter().enumerate() {
+        let os = scale(&out.values);
+        for (k, z) in s.outputs[o].iter().enumerate() {
+            assert!(
+                close(*z, out.values[k], os, 1e-9),
+                "{preset}: {} at {} Hz",
+                out.name,
+                f[k]
+            );
+        }
+    }
+    let h = 1e-4;
+    for (i, name) in names.iter().enumerate() {
+        let p = model
+            .parameters
+            .iter()
+            .position(|p| p.name == *name)
+            .unwrap();
+        let mut factors = vec![1.0; model.parameters.len()];
+        factors[p] = 1.0 + h;
+        let up = direct(&model, &factors, &f);
+        factors[p] = 1.0 - h;
+        let down = direct(&model, &factors, &f);
+        let d_force: Vec<Complex> = (0..f.len())
+            .map(|k| (up.force[k] - down.force[k]) / (2.0 * h))
+            .collect();
+        let ds = scale(&d_force).max(1e-6 * fs);
+        for k in 0..f.len() {
+            assert!(
+                close(s.d_force[i][k], d_force[k], ds, 1e-6),
+                "{preset}: ∂force/∂{name} at {} Hz: {} against {}",
+                f[k],
+                s.d_force[i][k],
+                d_force[k]
+            );
+        }
+        for (o, out) in r.outputs.iter().enumerate() {
+            let d: Vec<Complex> = (0..f.len())
+                .map(|k| (up.outputs[o].values[k] - down.outputs[o].values[k]) / (2.0 * h))
+                .collect();
+            let ds = scale(&d).max(1e-6 * scale(&out.values));
+            for k in 0..f.len() {
+                assert!(
+                    close(s.d_outputs[i][o][k], d[k], ds, 1e-6),
+                    "{preset}: ∂{}/∂{name} at {} Hz: {} against {}",
+                    out.name,
+                    f[k],
+                    s.d_outputs[i][o][k],
+                    d[k]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn derivatives_equal_central_differences() {
+    // Stiffness, damping, mass, inertia and two lengths (moment arm and
+    // the head output's gain) of the paper model.
+    check("seated7", &["k1z", "c1z", "m1", "I1", "r1", "l1"]);
+    // A composite: the cushion's own parameters.
+    check("seated7-on-cushion", &["kc", "cc", "ms"]);
+}
+
+#[test]
+fn an_unknown_parameter_is_named() {
+    let model = bodyvib_core::presets::load("seated7").unwrap();
+    let e = sensitivity(&model, &["k9"], &Excitation::All, &[1.0]).unwrap_err();
+    assert_eq!(e, SensitivityError::UnknownParameter("k9".into()));
+    assert_eq!(e.to_string(), "no parameter `k9` in the model");
+}
