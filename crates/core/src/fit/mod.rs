@@ -4,6 +4,7 @@
 //! factors ([`sensitivity`]), which a least-squares fit needs as its
 //! Jacobian.
 
+pub mod lm;
 pub mod sensitivity;
 
 pub use sensitivity::{Sensitivity, SensitivityError, sensitivity};
