@@ -118,3 +118,50 @@ fn an_unknown_parameter_is_named() {
     assert_eq!(e, SensitivityError::UnknownParameter("k9".into()));
     assert_eq!(e.to_string(), "no parameter `k9` in the model");
 }
+
+#[test]
+fn away_from_the_model_values() {
+    use bodyvib_core::fit::sensitivity_at;
+    let model = bodyvib_core::presets::load("seated7").unwrap();
+    let names = ["k1z", "m2"];
+    let at = [1.3, 0.8];
+    let f = [2.0, 4.5, 7.0];
+    let s = sensitivity_at(&model, &names, &at, &Excitation::All, &f).unwrap();
+    let index: Vec<usize> = names
+        .iter()
+        .map(|n| model.parameters.iter().position(|p| p.name == *n).unwrap())
+        .collect();
+    let factors = |moved: Option<(usize, f64)>| {
+        let mut v = vec![1.0; model.parameters.len()];
+        for (k, &i) in index.iter().enumerate() {
+            v[i] = at[k];
+        }
+        if let Some((k, h)) = moved {
+            v[index[k]] += h;
+        }
+        v
+    };
+    let here = direct(&model, &factors(None), &f);
+    for k in 0..f.len() {
+        assert!(close(s.force[k], here.force[k], here.force[k].norm(), 1e-9));
+    }
+    let h = 1e-4;
+    for i in 0..names.len() {
+        let up = direct(&model, &factors(Some((i, h))), &f);
+        let down = direct(&model, &factors(Some((i, -h))), &f);
+        for k in 0..f.len() {
+            let d = (up.force[k] - down.force[k]) / (2.0 * h);
+            assert!(
+                close(s.d_force[i][k], d, d.norm(), 1e-6),
+                "{}: {} against {d}",
+                names[i],
+                s.d_force[i][k]
+            );
+        }
+    }
+    let e = sensitivity_at(&model, &names, &[1.0, 0.0], &Excitation::All, &f).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "the factors must be one a parameter, each positive and finite"
+    );
+}

@@ -7,4 +7,4 @@
 pub mod lm;
 pub mod sensitivity;
 
-pub use sensitivity::{Sensitivity, SensitivityError, sensitivity};
+pub use sensitivity::{Sensitivity, SensitivityError, sensitivity, sensitivity_at};

@@ -156,6 +156,9 @@ pub enum SensitivityError {
     /// No parameter of that name.
     #[error("no parameter `{0}` in the model")]
     UnknownParameter(String),
+    /// Factors that are not one a parameter, positive and finite.
+    #[error("the factors must be one a parameter, each positive and finite")]
+    Factors,
 }
 
 /// The frequency response of `model` to `excitation` at `frequencies_hz`
@@ -184,7 +187,27 @@ pub fn sensitivity(
     excitation: &Excitation,
     frequencies_hz: &[f64],
 ) -> Result<Sensitivity, SensitivityError> {
+    let ones = vec![1.0; parameters.len()];
+    sensitivity_at(model, parameters, &ones, excitation, frequencies_hz)
+}
+
+/// As [`sensitivity`], with `parameters[i]` scaled by `factors[i]`: the
+/// response there and its derivatives with respect to those factors.
+///
+/// # Errors
+/// As [`sensitivity`]; [`SensitivityError::Factors`] for factors that are
+/// not one a parameter, positive and finite.
+pub fn sensitivity_at(
+    model: &Model,
+    parameters: &[&str],
+    factors: &[f64],
+    excitation: &Excitation,
+    frequencies_hz: &[f64],
+) -> Result<Sensitivity, SensitivityError> {
     check_list(frequencies_hz)?;
+    if factors.len() != parameters.len() || !factors.iter().all(|f| f.is_finite() && *f > 0.0) {
+        return Err(SensitivityError::Factors);
+    }
     let index: Vec<usize> = parameters
         .iter()
         .map(|name| {
@@ -195,18 +218,22 @@ pub fn sensitivity(
                 .ok_or_else(|| SensitivityError::UnknownParameter(name.to_string()))
         })
         .collect::<Result<_, _>>()?;
-    let sys = model.assemble()?;
+    let mut at = vec![1.0; model.parameters.len()];
+    for (&i, &f) in index.iter().zip(factors) {
+        at[i] = f;
+    }
+    let sys = assembled(model, &at)?;
     let (e, _) = excitation_vector(&sys, excitation)?;
     let base = Parts::of(&sys);
-    let count = model.parameters.len();
     let mut derivatives = Vec::with_capacity(index.len());
     for &i in &index {
-        let mut factors = vec![1.0; count];
-        factors[i] = 1.0 + STEP;
-        let up = Parts::of(&assembled(model, &factors)?);
-        factors[i] = 1.0 - STEP;
-        let down = Parts::of(&assembled(model, &factors)?);
-        derivatives.push(Parts::difference(&up, &down, 2.0 * STEP));
+        let mut moved = at.clone();
+        let h = STEP * at[i];
+        moved[i] = at[i] + h;
+        let up = Parts::of(&assembled(model, &moved)?);
+        moved[i] = at[i] - h;
+        let down = Parts::of(&assembled(model, &moved)?);
+        derivatives.push(Parts::difference(&up, &down, 2.0 * h));
     }
     let n = sys.n();
     let outs = sys.outputs.len();
