@@ -146,15 +146,14 @@ fn away_from_the_model_values() {
         assert!(close(s.force[k], here.force[k], here.force[k].norm(), 1e-9));
     }
     let h = 1e-4;
-    for i in 0..names.len() {
+    for (i, name) in names.iter().enumerate() {
         let up = direct(&model, &factors(Some((i, h))), &f);
         let down = direct(&model, &factors(Some((i, -h))), &f);
         for k in 0..f.len() {
             let d = (up.force[k] - down.force[k]) / (2.0 * h);
             assert!(
                 close(s.d_force[i][k], d, d.norm(), 1e-6),
-                "{}: {} against {d}",
-                names[i],
+                "{name}: {} against {d}",
                 s.d_force[i][k]
             );
         }
