@@ -1,10 +1,13 @@
 //! Identification: fitting a model's parameters to measured responses.
 //!
 //! So far: the sensitivities of the frequency response to parameter
-//! factors ([`sensitivity`]), which a least-squares fit needs as its
-//! Jacobian.
+//! factors ([`sensitivity`]), a bounded Levenberg–Marquardt solver
+//! ([`lm`]) and the weighted least-squares fit of factors to measured
+//! curves built on them ([`fit`]).
 
 pub mod lm;
+pub mod problem;
 pub mod sensitivity;
 
+pub use problem::{Curve, FitError, Fitted, Free, Quantity, fit};
 pub use sensitivity::{Sensitivity, SensitivityError, sensitivity, sensitivity_at};

@@ -1,0 +1,267 @@
+//! Fitting parameter factors to measured curves by weighted least squares.
+//!
+//! A curve is the apparent mass or an output's transmissibility at some
+//! frequencies, as magnitudes with or without phases. Where a phase is
+//! given the residual is complex and relative, (H − Ĥ)/|Ĥ| (its real and
+//! imaginary parts); where not, it is ln(|H|/|Ĥ|), scale-free in the same
+//! way. Each is multiplied by the point's weight. The variables are the
+//! logarithms of the factors, uᵢ = ln xᵢ, bounded by ln LOᵢ and ln HIᵢ, so
+//! that a stiffness and a mass move on the same footing; the Jacobian is
+//! exact from [`sensitivity_at`](super::sensitivity_at) with
+//! ∂H/∂uᵢ = xᵢ ∂H/∂xᵢ and ∂ln|H| = Re(H̄ ∂H)/|H|².
+
+use faer::{Mat, c64};
+
+use super::lm::{self, Options};
+use super::sensitivity::{SensitivityError, sensitivity_at};
+use crate::frf::Excitation;
+use crate::model::Model;
+
+/// What a curve measures.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Quantity {
+    /// Force on the body over the input acceleration (kg for a translation).
+    ApparentMass,
+    /// The named output's transmissibility (output over input motion).
+    Output(String),
+}
+
+/// A measured curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    /// What it is.
+    pub quantity: Quantity,
+    /// Frequencies (Hz).
+    pub frequency_hz: Vec<f64>,
+    /// Magnitudes (kg, or the transmissibility's unit).
+    pub magnitude: Vec<f64>,
+    /// Phases (degrees), if measured.
+    pub phase_deg: Option<Vec<f64>>,
+    /// Weight of each point (1 for all, or 1/relative standard deviation).
+    pub weight: Vec<f64>,
+}
+
+/// A free parameter: its name and the bounds of its factor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Free {
+    /// Parameter name.
+    pub name: String,
+    /// Least factor on its value in the model (> 0).
+    pub lower: f64,
+    /// Largest factor (≥ `lower`).
+    pub upper: f64,
+}
+
+/// Where a fit ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fitted {
+    /// The fitted factor of each free parameter.
+    pub factors: Vec<f64>,
+    /// ½ Σ rᵢ² at the end.
+    pub cost: f64,
+    /// √(Σ rᵢ² / number of residuals).
+    pub residual_rms: f64,
+    /// The solver met a tolerance.
+    pub converged: bool,
+    /// Steps and evaluations taken.
+    pub iterations: usize,
+    /// Evaluations of the residuals.
+    pub evaluations: usize,
+    /// The Jacobian at the end (residuals × ln-factors).
+    pub jacobian: Mat<f64>,
+}
+
+/// Why a fit could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// The model or its response at the start.
+    #[error(transparent)]
+    Sensitivity(#[from] SensitivityError),
+    /// Bounds that are not 0 < LO ≤ HI, finite.
+    #[error("`{name}`: the bounds must be 0 < LO <= HI, finite (got {lower}..{upper})")]
+    BadBounds {
+        /// The parameter.
+        name: String,
+        /// Its lower factor.
+        lower: f64,
+        /// Its upper factor.
+        upper: f64,
+    },
+    /// A curve whose columns disagree or hold a non-finite or non-positive
+    /// magnitude or weight.
+    #[error("curve {curve}: {reason}")]
+    BadCurve {
+        /// Its place among the curves (from 1).
+        curve: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// An output named by a curve that the model does not have.
+    #[error("the model has no output `{0}`")]
+    UnknownOutput(String),
+    /// Fewer residuals than free parameters.
+    #[error("{points} residuals cannot determine {free} free parameters")]
+    TooFewPoints {
+        /// Residuals.
+        points: usize,
+        /// Free parameters.
+        free: usize,
+    },
+}
+
+/// Fits the factors of `free` so that `model`'s responses to `excitation`
+/// match `curves`, from the factors `start`.
+///
+/// # Errors
+/// [`FitError::BadBounds`], [`FitError::BadCurve`], [`FitError::TooFewPoints`]
+/// for the inputs; [`FitError::UnknownOutput`] for a curve of an output the
+/// model lacks; [`FitError::Sensitivity`] when the model's response cannot
+/// be computed at the start.
+pub fn fit(
+    model: &Model,
+    curves: &[Curve],
+    free: &[Free],
+    start: &[f64],
+    excitation: &Excitation,
+    options: &Options,
+) -> Result<Fitted, FitError> {
+    for f in free {
+        if !(f.lower > 0.0 && f.lower <= f.upper && f.upper.is_finite()) {
+            return Err(FitError::BadBounds {
+                name: f.name.clone(),
+                lower: f.lower,
+                upper: f.upper,
+            });
+        }
+    }
+    check_curves(curves)?;
+    let points: usize = curves
+        .iter()
+        .map(|c| c.frequency_hz.len() * if c.phase_deg.is_some() { 2 } else { 1 })
+        .sum();
+    if points < free.len() {
+        return Err(FitError::TooFewPoints {
+            points,
+            free: free.len(),
+        });
+    }
+    // Every frequency once, and where each curve's points are in it.
+    let mut all: Vec<f64> = curves
+        .iter()
+        .flat_map(|c| c.frequency_hz.iter().copied())
+        .collect();
+    all.sort_by(f64::total_cmp);
+    all.dedup();
+    let at = |f: f64| all.partition_point(|x| *x < f);
+    let names: Vec<&str> = free.iter().map(|f| f.name.as_str()).collect();
+    let sys = model.assemble().map_err(SensitivityError::from)?;
+    let output_index: Vec<Option<usize>> = curves
+        .iter()
+        .map(|c| match &c.quantity {
+            Quantity::ApparentMass => Ok(None),
+            Quantity::Output(name) => sys
+                .outputs
+                .iter()
+                .position(|o| &o.name == name)
+                .map(Some)
+                .ok_or_else(|| FitError::UnknownOutput(name.clone())),
+        })
+        .collect::<Result<_, _>>()?;
+    let mut eval = |u: &[f64]| -> Result<(Vec<f64>, Mat<f64>), FitError> {
+        let x: Vec<f64> = u.iter().map(|v| v.exp()).collect();
+        let s = sensitivity_at(model, &names, &x, excitation, &all)?;
+        let mut r = Vec::with_capacity(points);
+        let mut rows: Vec<Vec<f64>> = Vec::with_capacity(points);
+        for (curve, out) in curves.iter().zip(&output_index) {
+            for (k, &f) in curve.frequency_hz.iter().enumerate() {
+                let i = at(f);
+                let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
+                // The model's value and its derivatives in u.
+                let (h, dh): (c64, Vec<c64>) = match out {
+                    None => (
+                        s.force[i] / -w2,
+                        (0..x.len()).map(|p| s.d_force[p][i] / -w2 * x[p]).collect(),
+                    ),
+                    Some(o) => (
+                        s.outputs[*o][i],
+                        (0..x.len()).map(|p| s.d_outputs[p][*o][i] * x[p]).collect(),
+                    ),
+                };
+                let w = curve.weight[k];
+                let m = curve.magnitude[k];
+                match &curve.phase_deg {
+                    Some(phase) => {
+                        let measured = c64::from_polar(m, phase[k].to_radians());
+                        let z = (h - measured) / m * w;
+                        r.push(z.re);
+                        r.push(z.im);
+                        rows.push(dh.iter().map(|d| d.re / m * w).collect());
+                        rows.push(dh.iter().map(|d| d.im / m * w).collect());
+                    }
+                    None => {
+                        let hn = h.norm();
+                        r.push((hn / m).ln() * w);
+                        rows.push(
+                            dh.iter()
+                                .map(|d| (h.conj() * d).re / (hn * hn) * w)
+                                .collect(),
+                        );
+                    }
+                }
+            }
+        }
+        let j = Mat::from_fn(r.len(), x.len(), |a, b| rows[a][b]);
+        Ok((r, j))
+    };
+    let lower: Vec<f64> = free.iter().map(|f| f.lower.ln()).collect();
+    let upper: Vec<f64> = free.iter().map(|f| f.upper.ln()).collect();
+    let u0: Vec<f64> = start
+        .iter()
+        .map(|v| v.max(f64::MIN_POSITIVE).ln())
+        .collect();
+    let out = lm::minimise(&mut eval, &u0, &lower, &upper, options)?;
+    let m = out.residuals.len().max(1);
+    Ok(Fitted {
+        factors: out.x.iter().map(|v| v.exp()).collect(),
+        cost: out.cost,
+        residual_rms: (2.0 * out.cost / m as f64).sqrt(),
+        converged: out.converged,
+        iterations: out.iterations,
+        evaluations: out.evaluations,
+        jacobian: out.jacobian,
+    })
+}
+
+fn check_curves(curves: &[Curve]) -> Result<(), FitError> {
+    for (i, c) in curves.iter().enumerate() {
+        let bad = |reason: &str| FitError::BadCurve {
+            curve: i + 1,
+            reason: reason.to_string(),
+        };
+        let n = c.frequency_hz.len();
+        if c.magnitude.len() != n
+            || c.weight.len() != n
+            || c.phase_deg.as_ref().is_some_and(|p| p.len() != n)
+        {
+            return Err(bad("its columns have different lengths"));
+        }
+        if !c.frequency_hz.iter().all(|f| f.is_finite() && *f > 0.0) {
+            return Err(bad("a frequency that is not positive and finite"));
+        }
+        if !c
+            .magnitude
+            .iter()
+            .chain(&c.weight)
+            .all(|v| v.is_finite() && *v > 0.0)
+        {
+            return Err(bad("a magnitude or weight that is not positive and finite"));
+        }
+        if c.phase_deg
+            .as_ref()
+            .is_some_and(|p| !p.iter().all(|v| v.is_finite()))
+        {
+            return Err(bad("a phase that is not finite"));
+        }
+    }
+    Ok(())
+}

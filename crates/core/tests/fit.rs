@@ -1,0 +1,181 @@
+//! Synthetic recovery: curves computed from a model with known factors are
+//! fitted back from the model's own values, noise-free, to 10⁻⁶.
+
+use bodyvib_core::fit::lm::Options;
+use bodyvib_core::fit::{Curve, FitError, Free, Quantity, fit};
+use bodyvib_core::frf::{Excitation, Spacing, frequency_response, grid, polar_deg};
+use bodyvib_core::model::Model;
+
+fn curves_at(
+    model: &Model,
+    names: &[&str],
+    factors: &[f64],
+    output: &str,
+    phase: bool,
+) -> Vec<Curve> {
+    let mut at = vec![1.0; model.parameters.len()];
+    for (n, f) in names.iter().zip(factors) {
+        at[model.parameters.iter().position(|p| p.name == *n).unwrap()] = *f;
+    }
+    let sys = model
+        .assemble_with(&model.parameter_values_scaled(&at).unwrap())
+        .unwrap();
+    let f = grid(0.5, 20.0, 40, Spacing::Log).unwrap();
+    let r = frequency_response(&sys, &Excitation::All, &f).unwrap();
+    let (am, am_phase): (Vec<f64>, Vec<f64>) =
+        r.apparent_mass().iter().map(|z| polar_deg(*z)).unzip();
+    let o = r.outputs.iter().find(|o| o.name == output).unwrap();
+    let t: Vec<f64> = o.values.iter().map(|z| z.norm()).collect();
+    vec![
+        Curve {
+            quantity: Quantity::ApparentMass,
+            frequency_hz: f.clone(),
+            magnitude: am,
+            phase_deg: phase.then_some(am_phase),
+            weight: vec![1.0; f.len()],
+        },
+        Curve {
+            quantity: Quantity::Output(output.to_string()),
+            frequency_hz: f.clone(),
+            magnitude: t,
+            phase_deg: None,
+            weight: vec![1.0; f.len()],
+        },
+    ]
+}
+
+fn free(names: &[&str]) -> Vec<Free> {
+    names
+        .iter()
+        .map(|n| Free {
+            name: n.to_string(),
+            lower: 0.2,
+            upper: 5.0,
+        })
+        .collect()
+}
+
+#[test]
+fn recovers_known_factors_without_noise() {
+    for (preset, names, truth, output, phase) in [
+        (
+            "seated7",
+            vec!["k1z", "c1z", "m2", "kt2"],
+            vec![1.25, 0.7, 1.1, 0.85],
+            "head_vertical",
+            true,
+        ),
+        (
+            "seated7",
+            vec!["k1z", "c1z", "m2"],
+            vec![1.3, 1.4, 0.9],
+            "head_vertical",
+            false,
+        ),
+        (
+            "seated7-on-cushion",
+            vec!["kc", "cc"],
+            vec![0.6, 1.5],
+            "occupant.head_vertical",
+            true,
+        ),
+    ] {
+        let model = bodyvib_core::presets::load(preset).unwrap();
+        let curves = curves_at(&model, &names, &truth, output, phase);
+        let start = vec![1.0; names.len()];
+        let out = fit(
+            &model,
+            &curves,
+            &free(&names),
+            &start,
+            &Excitation::All,
+            &Options::default(),
+        )
+        .unwrap();
+        assert!(out.converged, "{preset}: {out:?}");
+        for ((n, got), want) in names.iter().zip(&out.factors).zip(&truth) {
+            assert!(
+                (got / want - 1.0).abs() < 1e-6,
+                "{preset} {n}: {got} against {want}"
+            );
+        }
+        assert!(out.residual_rms < 1e-8, "{preset}: {}", out.residual_rms);
+    }
+}
+
+#[test]
+fn bad_inputs_are_refused() {
+    let model = bodyvib_core::presets::load("seated7").unwrap();
+    let curves = curves_at(&model, &["k1z"], &[1.0], "head_vertical", false);
+    let opts = Options::default();
+    let bounds = [Free {
+        name: "k1z".into(),
+        lower: 2.0,
+        upper: 1.0,
+    }];
+    assert_eq!(
+        fit(&model, &curves, &bounds, &[1.0], &Excitation::All, &opts)
+            .unwrap_err()
+            .to_string(),
+        "`k1z`: the bounds must be 0 < LO <= HI, finite (got 2..1)"
+    );
+    let mut nan = curves.clone();
+    nan[0].magnitude[3] = f64::NAN;
+    assert_eq!(
+        fit(
+            &model,
+            &nan,
+            &free(&["k1z"]),
+            &[1.0],
+            &Excitation::All,
+            &opts
+        )
+        .unwrap_err()
+        .to_string(),
+        "curve 1: a magnitude or weight that is not positive and finite"
+    );
+    let mut other = curves.clone();
+    other[1].quantity = Quantity::Output("knee".into());
+    assert_eq!(
+        fit(
+            &model,
+            &other,
+            &free(&["k1z"]),
+            &[1.0],
+            &Excitation::All,
+            &opts
+        )
+        .unwrap_err(),
+        FitError::UnknownOutput("knee".into())
+    );
+    let few = vec![Curve {
+        frequency_hz: vec![4.0],
+        magnitude: vec![60.0],
+        phase_deg: None,
+        weight: vec![1.0],
+        quantity: Quantity::ApparentMass,
+    }];
+    assert_eq!(
+        fit(
+            &model,
+            &few,
+            &free(&["k1z", "c1z"]),
+            &[1.0, 1.0],
+            &Excitation::All,
+            &opts
+        )
+        .unwrap_err()
+        .to_string(),
+        "1 residuals cannot determine 2 free parameters"
+    );
+    let unknown = fit(
+        &model,
+        &curves,
+        &free(&["k9"]),
+        &[1.0],
+        &Excitation::All,
+        &opts,
+    )
+    .unwrap_err();
+    assert_eq!(unknown.to_string(), "no parameter `k9` in the model");
+}
