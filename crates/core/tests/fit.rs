@@ -100,6 +100,14 @@ fn recovers_known_factors_without_noise() {
             );
         }
         assert!(out.residual_rms < 1e-8, "{preset}: {}", out.residual_rms);
+        // Without noise the data pin the factors down: tiny standard
+        // errors, and a correlation matrix with a unit diagonal.
+        for (se, x) in out.std_error.iter().zip(&out.factors) {
+            assert!(se.is_some_and(|se| se < 1e-6 * x), "{preset}: {se:?}");
+        }
+        for (i, row) in out.correlation.iter().enumerate() {
+            assert!((row[i] - 1.0).abs() < 1e-9 && row.iter().all(|c| c.abs() <= 1.0 + 1e-9));
+        }
     }
 }
 

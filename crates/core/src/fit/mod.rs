@@ -9,5 +9,5 @@ pub mod lm;
 pub mod problem;
 pub mod sensitivity;
 
-pub use problem::{Curve, FitError, Fitted, Free, Quantity, fit};
+pub use problem::{Curve, FitError, Fitted, Free, Quantity, covariance, fit};
 pub use sensitivity::{Sensitivity, SensitivityError, sensitivity, sensitivity_at};

@@ -69,6 +69,47 @@ pub struct Fitted {
     pub evaluations: usize,
     /// The Jacobian at the end (residuals × ln-factors).
     pub jacobian: Mat<f64>,
+    /// Standard error of each factor (delta method from the ln-factors'
+    /// covariance); `None` when the parameters are not identifiable from
+    /// the data (a singular JᵀJ) or there are no degrees of freedom left.
+    pub std_error: Vec<Option<f64>>,
+    /// Correlations of the ln-factors (empty when not identifiable).
+    pub correlation: Vec<Vec<f64>>,
+}
+
+/// The covariance of least-squares estimates, σ² (JᵀJ)⁻¹ with the residual
+/// variance σ² = Σ rᵢ² / (m − p) (m residuals, p parameters): the usual
+/// estimate when the weights are relative (no measured standard
+/// deviations). `None` when m ≤ p or JᵀJ is singular.
+///
+/// # Example
+/// A straight line y = a + b t through (0, 1), (1, 2.9), (2, 5.1): the
+/// classical standard error of the slope is √(σ²/Σ(t − t̄)²) with
+/// σ² = Σr²/(3 − 2) = 0.015 and Σ(t − t̄)² = 2, so √0.0075.
+/// ```
+/// use bodyvib_core::fit::covariance;
+/// use faer::Mat;
+/// let j = Mat::from_fn(3, 2, |i, k| if k == 0 { 1.0 } else { i as f64 });
+/// // Residuals at the least-squares line a = 0.95, b = 2.05.
+/// let r = [0.95 - 1.0, 3.0 - 2.9, 5.05 - 5.1];
+/// let c = covariance(&j, &r).unwrap();
+/// assert!((c[(1, 1)].sqrt() - 0.0075f64.sqrt()).abs() < 1e-12);
+/// ```
+pub fn covariance(jacobian: &Mat<f64>, residuals: &[f64]) -> Option<Mat<f64>> {
+    let (m, p) = (jacobian.nrows(), jacobian.ncols());
+    if m <= p {
+        return None;
+    }
+    let sigma2 = residuals.iter().map(|r| r * r).sum::<f64>() / (m - p) as f64;
+    let jtj: Mat<f64> = Mat::from_fn(p, p, |a, b| {
+        (0..m).map(|k| jacobian[(k, a)] * jacobian[(k, b)]).sum()
+    });
+    let inv = bodyvib_linalg::inverse(jtj.as_ref()).ok()?;
+    // A singular JᵀJ that LU did not catch shows as a non-positive variance.
+    let cov: Mat<f64> = Mat::from_fn(p, p, |a, b| sigma2 * inv[(a, b)]);
+    (0..p)
+        .all(|i| cov[(i, i)].is_finite() && cov[(i, i)] >= 0.0)
+        .then_some(cov)
 }
 
 /// Why a fit could not be made.
@@ -221,6 +262,28 @@ pub fn fit(
         .collect();
     let out = lm::minimise(&mut eval, &u0, &lower, &upper, options)?;
     let m = out.residuals.len().max(1);
+    let cov = covariance(&out.jacobian, &out.residuals);
+    let p = free.len();
+    let std_error = (0..p)
+        .map(|i| cov.as_ref().map(|c| out.x[i].exp() * c[(i, i)].sqrt()))
+        .collect();
+    let correlation = match &cov {
+        Some(c) => (0..p)
+            .map(|a| {
+                (0..p)
+                    .map(|b| {
+                        let d = (c[(a, a)] * c[(b, b)]).sqrt();
+                        if d > 0.0 {
+                            c[(a, b)] / d
+                        } else {
+                            f64::from(u8::from(a == b))
+                        }
+                    })
+                    .collect()
+            })
+            .collect(),
+        None => Vec::new(),
+    };
     Ok(Fitted {
         factors: out.x.iter().map(|v| v.exp()).collect(),
         cost: out.cost,
@@ -229,6 +292,8 @@ pub fn fit(
         iterations: out.iterations,
         evaluations: out.evaluations,
         jacobian: out.jacobian,
+        std_error,
+        correlation,
     })
 }
 
