@@ -187,3 +187,56 @@ fn bad_inputs_are_refused() {
     .unwrap_err();
     assert_eq!(unknown.to_string(), "no parameter `k9` in the model");
 }
+
+/// With noise, the 95 % intervals (±1.96 standard errors) hold the true
+/// factors in about 95 % of repeated data sets. 2 % log-normal noise on
+/// the magnitudes of the apparent mass and the head transmissibility,
+/// 60 seeds, three factors: 180 intervals. The count of misses is
+/// binomial(180, 0.05), mean 9, standard deviation 2.9; accepted between
+/// 1 and 20 (about ±3.8 σ), which a gross error in the standard errors
+/// (a factor of 2 either way gives ~0 or ~58 misses) cannot pass.
+#[test]
+fn intervals_cover_the_truth_about_95_percent_of_the_time() {
+    use rand::{SeedableRng, rngs::StdRng};
+    use rand_distr::{Distribution, Normal};
+    let model = bodyvib_core::presets::load("seated7").unwrap();
+    let names = ["k1z", "c1z", "m2"];
+    let truth = [1.2, 0.8, 1.1];
+    let clean = curves_at(&model, &names, &truth, "head_vertical", false);
+    let noise = Normal::new(0.0, 0.02).unwrap();
+    let mut misses = 0;
+    for seed in 0..60u64 {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let mut curves = clean.clone();
+        for c in &mut curves {
+            for m in &mut c.magnitude {
+                *m *= f64::exp(noise.sample(&mut rng));
+            }
+        }
+        let out = fit(
+            &model,
+            &curves,
+            &free(&names),
+            &[1.0; 3],
+            &Excitation::All,
+            &Options::default(),
+        )
+        .unwrap();
+        assert!(
+            out.converged,
+            "seed {seed}: {} iterations, {} evaluations, cost {}, x {:?}",
+            out.iterations, out.evaluations, out.cost, out.factors
+        );
+        for ((x, se), t) in out.factors.iter().zip(&out.std_error).zip(&truth) {
+            let se = se.expect("identifiable");
+            if (x - t).abs() > 1.96 * se {
+                misses += 1;
+            }
+        }
+    }
+    eprintln!("{misses} of 180 intervals missed the truth");
+    assert!(
+        (1..=20).contains(&misses),
+        "{misses} of 180 intervals missed the truth"
+    );
+}

@@ -1,7 +1,9 @@
 //! Bounded nonlinear least squares: Levenberg–Marquardt with Marquardt's
 //! diagonal scaling, Nielsen's update of the damping (H. B. Nielsen,
 //! *Damping parameter in Marquardt's method*, IMM DTU report 1999-05), and
-//! box bounds by projecting each step onto the box.
+//! box bounds by an active set (a variable on a bound that the gradient
+//! pushes outwards is held there for the step) and projecting each step
+//! onto the box.
 //!
 //! Written here because no well-kept pure-Rust crate in this project's
 //! reach offers a bounded solver (the `levenberg-marquardt` crate has no
@@ -121,14 +123,18 @@ pub fn minimise<E>(
             .fold(0.0, f64::max)
             .max(f64::MIN_POSITIVE);
         let lam = *lambda.get_or_insert(1e-3 * diag_max);
-        let a = Mat::from_fn(n, n, |p, q| {
-            if p == q {
-                jtj[(p, p)] + lam * jtj[(p, p)].max(1e-12 * diag_max)
-            } else {
-                jtj[(p, q)]
-            }
+        // A variable on a bound that the gradient pushes outwards stays
+        // there for this step (the active set); the others take the
+        // damped Gauss–Newton step among themselves.
+        let active: Vec<bool> = (0..n)
+            .map(|i| (x[i] <= lower[i] && g[i] > 0.0) || (x[i] >= upper[i] && g[i] < 0.0))
+            .collect();
+        let a = Mat::from_fn(n, n, |p, q| match (active[p], active[q]) {
+            (true, _) | (_, true) => f64::from(u8::from(p == q)),
+            _ if p == q => jtj[(p, p)] + lam * jtj[(p, p)].max(1e-12 * diag_max),
+            _ => jtj[(p, q)],
         });
-        let minus_g = Mat::from_fn(n, 1, |i, _| -g[i]);
+        let minus_g = Mat::from_fn(n, 1, |i, _| if active[i] { 0.0 } else { -g[i] });
         let Ok(delta) = bodyvib_linalg::solve(a.as_ref(), minus_g.as_ref()) else {
             lambda = Some(lam * nu);
             nu *= 2.0;
