@@ -140,6 +140,9 @@ pub enum FitError {
     /// An output named by a curve that the model does not have.
     #[error("the model has no output `{0}`")]
     UnknownOutput(String),
+    /// Start factors that are not one a free parameter, within its bounds.
+    #[error("the start must give one factor a free parameter, each within its bounds")]
+    BadStart,
     /// Fewer residuals than free parameters.
     #[error("{points} residuals cannot determine {free} free parameters")]
     TooFewPoints {
@@ -154,8 +157,8 @@ pub enum FitError {
 /// match `curves`, from the factors `start`.
 ///
 /// # Errors
-/// [`FitError::BadBounds`], [`FitError::BadCurve`], [`FitError::TooFewPoints`]
-/// for the inputs; [`FitError::UnknownOutput`] for a curve of an output the
+/// [`FitError::BadBounds`], [`FitError::BadStart`], [`FitError::BadCurve`],
+/// [`FitError::TooFewPoints`] for the inputs; [`FitError::UnknownOutput`] for a curve of an output the
 /// model lacks; [`FitError::Sensitivity`] when the model's response cannot
 /// be computed at the start.
 pub fn fit(
@@ -174,6 +177,10 @@ pub fn fit(
                 upper: f.upper,
             });
         }
+    }
+    let within = |(x, f): (&f64, &Free)| *x >= f.lower && *x <= f.upper;
+    if start.len() != free.len() || !start.iter().zip(free).all(within) {
+        return Err(FitError::BadStart);
     }
     check_curves(curves)?;
     let points: usize = curves
