@@ -240,3 +240,38 @@ fn intervals_cover_the_truth_about_95_percent_of_the_time() {
         "{misses} of 180 intervals missed the truth"
     );
 }
+
+#[test]
+fn the_best_of_several_starts_is_kept() {
+    use bodyvib_core::fit::starts::{fit_from, latin_hypercube};
+    let model = bodyvib_core::presets::load("seated7").unwrap();
+    let names = ["k1z", "m2", "kt2"];
+    let truth = [2.5, 0.6, 1.8];
+    let curves = curves_at(&model, &names, &truth, "head_vertical", true);
+    let bounds: Vec<Free> = names
+        .iter()
+        .map(|n| Free {
+            name: n.to_string(),
+            lower: 0.25,
+            upper: 4.0,
+        })
+        .collect();
+    let starts = latin_hypercube(&bounds, 6, 11);
+    let out = fit_from(
+        &model,
+        &curves,
+        &bounds,
+        &starts,
+        &Excitation::All,
+        &Options::default(),
+    )
+    .unwrap();
+    assert_eq!(out.fits.len(), 6);
+    let best = out.fits[out.best].as_ref().unwrap();
+    for f in out.fits.iter().flatten() {
+        assert!(best.cost <= f.cost || !f.converged);
+    }
+    for ((n, got), want) in names.iter().zip(&best.factors).zip(&truth) {
+        assert!((got / want - 1.0).abs() < 1e-6, "{n}: {got} against {want}");
+    }
+}

@@ -2,12 +2,14 @@
 //!
 //! So far: the sensitivities of the frequency response to parameter
 //! factors ([`sensitivity`]), a bounded Levenberg–Marquardt solver
-//! ([`lm`]) and the weighted least-squares fit of factors to measured
-//! curves built on them ([`fit`]).
+//! ([`lm`]), the weighted least-squares fit of factors to measured curves
+//! built on them ([`fit`]), and several starts from a Latin hypercube
+//! ([`starts`]).
 
 pub mod lm;
 pub mod problem;
 pub mod sensitivity;
+pub mod starts;
 
 pub use problem::{Curve, FitError, Fitted, Free, Quantity, covariance, fit};
 pub use sensitivity::{Sensitivity, SensitivityError, sensitivity, sensitivity_at};
