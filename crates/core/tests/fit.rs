@@ -275,3 +275,38 @@ fn the_best_of_several_starts_is_kept() {
         assert!((got / want - 1.0).abs() < 1e-6, "{n}: {got} against {want}");
     }
 }
+
+#[test]
+fn warnings_say_what_the_data_leave_open() {
+    use rand::{SeedableRng, rngs::StdRng};
+    use rand_distr::{Distribution, Normal};
+    let model = bodyvib_core::presets::load("seated7").unwrap();
+    let names = ["k1z", "c1z", "m2"];
+    let truth = [1.2, 0.8, 1.1];
+    let clean = curves_at(&model, &names, &truth, "head_vertical", false);
+    let bounds = free(&names);
+    let opts = Options::default();
+    let out = fit(&model, &clean, &bounds, &[1.0; 3], &Excitation::All, &opts).unwrap();
+    assert_eq!(out.warnings(&bounds), Vec::<String>::new());
+    // The seat's damping (47 N·s/m) barely shows in magnitudes: with 2 %
+    // noise it can run to its bound, and the fit says so.
+    let noise = Normal::new(0.0, 0.02).unwrap();
+    let mut rng = StdRng::seed_from_u64(4);
+    let mut noisy = clean.clone();
+    for c in &mut noisy {
+        for m in &mut c.magnitude {
+            *m *= f64::exp(noise.sample(&mut rng));
+        }
+    }
+    let out = fit(&model, &noisy, &bounds, &[1.0; 3], &Excitation::All, &opts).unwrap();
+    let w = out.warnings(&bounds);
+    assert!(
+        w.iter()
+            .any(|w| w.starts_with("`c1z` is on its lower bound")),
+        "{w:?}"
+    );
+    // Leaving it at the model's value, the others fit without a warning.
+    let few = free(&["k1z", "m2"]);
+    let out = fit(&model, &noisy, &few, &[1.0; 2], &Excitation::All, &opts).unwrap();
+    assert!(out.warnings(&few).is_empty(), "{:?}", out.warnings(&few));
+}

@@ -11,5 +11,5 @@ pub mod problem;
 pub mod sensitivity;
 pub mod starts;
 
-pub use problem::{Curve, FitError, Fitted, Free, Quantity, covariance, fit};
+pub use problem::{CORRELATION_WARNING, Curve, FitError, Fitted, Free, Quantity, covariance, fit};
 pub use sensitivity::{Sensitivity, SensitivityError, sensitivity, sensitivity_at};

@@ -77,6 +77,79 @@ pub struct Fitted {
     pub correlation: Vec<Vec<f64>>,
 }
 
+/// |Correlation| above which two parameters are reported as not separately
+/// identifiable from the data.
+pub const CORRELATION_WARNING: f64 = 0.95;
+
+impl Fitted {
+    /// What a user should know before trusting the factors, one sentence
+    /// each: parameters on a bound (the optimum may lie beyond it), the data
+    /// not determining the parameters (a singular JᵀJ, or no degrees of
+    /// freedom left), pairs correlated beyond ±[`CORRELATION_WARNING`] (only
+    /// a combination of them is determined), and a solver that stopped at
+    /// its iteration limit.
+    ///
+    /// # Example
+    /// ```
+    /// use bodyvib_core::fit::{Free, Fitted};
+    /// let f = Fitted {
+    ///     factors: vec![0.5, 1.2], cost: 0.0, residual_rms: 0.0, converged: true,
+    ///     iterations: 3, evaluations: 4, jacobian: faer::Mat::zeros(0, 2),
+    ///     std_error: vec![Some(0.01), Some(0.02)],
+    ///     correlation: vec![vec![1.0, 0.99], vec![0.99, 1.0]],
+    /// };
+    /// let free = [
+    ///     Free { name: "k".into(), lower: 0.5, upper: 2.0 },
+    ///     Free { name: "c".into(), lower: 0.5, upper: 2.0 },
+    /// ];
+    /// let w = f.warnings(&free);
+    /// assert!(w[0].starts_with("`k` is on its lower bound"));
+    /// assert!(w[1].contains("`k` and `c` are correlated (0.990)"));
+    /// ```
+    pub fn warnings(&self, free: &[Free]) -> Vec<String> {
+        let mut out = Vec::new();
+        for (f, x) in free.iter().zip(&self.factors) {
+            let side = if *x <= f.lower * (1.0 + 1e-9) {
+                Some("lower")
+            } else if *x >= f.upper * (1.0 - 1e-9) {
+                Some("upper")
+            } else {
+                None
+            };
+            if let Some(side) = side.filter(|_| f.lower < f.upper) {
+                out.push(format!(
+                    "`{}` is on its {side} bound (factor {x}): the best fit may lie beyond it",
+                    f.name
+                ));
+            }
+        }
+        if self.std_error.iter().any(Option::is_none) {
+            out.push(
+                "the data do not determine every parameter (no standard errors): fix some or add data"
+                    .to_string(),
+            );
+        }
+        for a in 0..self.correlation.len() {
+            for b in a + 1..self.correlation.len() {
+                let r = self.correlation[a][b];
+                if r.abs() > CORRELATION_WARNING {
+                    out.push(format!(
+                        "`{}` and `{}` are correlated ({r:.3}): the data determine a combination of them, not each",
+                        free[a].name, free[b].name
+                    ));
+                }
+            }
+        }
+        if !self.converged {
+            out.push(format!(
+                "the solver stopped after {} iterations without converging",
+                self.iterations
+            ));
+        }
+        out
+    }
+}
+
 /// The covariance of least-squares estimates, σ² (JᵀJ)⁻¹ with the residual
 /// variance σ² = Σ rᵢ² / (m − p) (m residuals, p parameters): the usual
 /// estimate when the weights are relative (no measured standard
