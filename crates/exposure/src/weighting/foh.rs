@@ -20,7 +20,7 @@ pub struct Foh {
     pub g_next: Vec<f64>,
     pub c: Vec<f64>,
     pub d: f64,
-    /// B̃ and D̃ of [`Foh::standard`], kept for [`Foh::response`].
+    /// B̃ and D̃ of [`Foh::standard`], computed once.
     b_std: Vec<f64>,
     d_std: f64,
 }
@@ -53,7 +53,7 @@ impl Foh {
             b_std: Vec::new(),
             d_std: 0.0,
         };
-        (foh.b_std, foh.d_std) = foh.standard();
+        (foh.b_std, foh.d_std) = foh.compute_standard();
         Ok(foh)
     }
 
@@ -64,7 +64,12 @@ impl Foh {
 
     /// The same system as x_{k+1} = Φ x_k + B̃ v_k, y_k = C x_k + D̃ v_k in the
     /// shifted state x_k − g_next u_k: B̃ = g_prev + Φ g_next, D̃ = D + C g_next.
-    pub fn standard(&self) -> (Vec<f64>, f64) {
+    pub fn standard(&self) -> (&[f64], f64) {
+        (&self.b_std, self.d_std)
+    }
+
+    /// B̃ and D̃, once, when the system is made.
+    fn compute_standard(&self) -> (Vec<f64>, f64) {
         let n = self.order();
         let b = (0..n)
             .map(|i| self.g_prev[i] + dot((0..n).map(|j| self.phi[(i, j)]), &self.g_next))
@@ -79,7 +84,7 @@ impl Foh {
     /// far below the sampling rate (where zI − Φ is nearly singular).
     pub fn response(&self, theta: f64) -> Complex64 {
         let n = self.order();
-        let (b, d) = (&self.b_std, self.d_std);
+        let (b, d) = self.standard();
         let delta = super::biquad::exp_m1(Complex64::new(0.0, theta));
         // On the stack for a weighting's order (the check of a design
         // evaluates this 200 times, where allocation was half the time).
