@@ -33,10 +33,12 @@ assert!((e[(1, 0)] - theta.sin()).abs() < 1e-15);
 
 mod eigen;
 mod expm;
+mod lu;
 mod solve;
 
 pub use eigen::{MAX_ORDER, symmetric_eigenvalues};
 pub use expm::expm;
+pub use lu::{lu_in_place, lu_solve_in_place, lu_solve_transposed_in_place};
 pub use solve::{inverse, solve, solve_in_place};
 
 /// Why a dense operation has no result.
@@ -59,6 +61,13 @@ pub enum LinalgError {
         /// The right-hand side's rows.
         got: usize,
     },
+    /// LU pivots that are not one row index a row, each at or below its
+    /// step.
+    #[error("the pivots are not {rows} row indices, each at or below its step")]
+    Pivots {
+        /// The matrix's rows.
+        rows: usize,
+    },
     /// An entry that is NaN or infinite.
     #[error("the matrix has an entry that is not finite")]
     NotFinite,
@@ -68,4 +77,42 @@ pub enum LinalgError {
     /// The exponential's entries are too large to represent.
     #[error("the matrix exponential overflows")]
     Overflow,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LinalgError;
+
+    #[test]
+    fn messages() {
+        let cases = [
+            (
+                LinalgError::NotSquare { rows: 2, cols: 3 },
+                "the matrix is 2×3, not square",
+            ),
+            (
+                LinalgError::RowMismatch {
+                    expected: 2,
+                    got: 3,
+                },
+                "a right-hand side of 3 rows for a matrix of 2",
+            ),
+            (
+                LinalgError::Pivots { rows: 4 },
+                "the pivots are not 4 row indices, each at or below its step",
+            ),
+            (
+                LinalgError::NotFinite,
+                "the matrix has an entry that is not finite",
+            ),
+            (
+                LinalgError::Singular,
+                "the matrix is singular to working precision",
+            ),
+            (LinalgError::Overflow, "the matrix exponential overflows"),
+        ];
+        for (e, want) in cases {
+            assert_eq!(e.to_string(), want);
+        }
+    }
 }

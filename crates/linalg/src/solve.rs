@@ -7,10 +7,10 @@
 //! reports neither a zero pivot nor an overflow.
 
 use faer::traits::ComplexField;
-use faer::traits::math_utils::{abs1, div, mul, sub};
 use faer::{Mat, MatRef};
 
 use crate::LinalgError;
+use crate::lu::{back_substitute, eliminate, subtract_multiples};
 
 /// X with A X = B, by LU with partial pivoting (rows chosen by |re| + |im|,
 /// as LAPACK's `getrf` does for complex matrices).
@@ -86,54 +86,16 @@ pub fn solve_in_place<T: ComplexField>(
     if !lu.iter().chain(x.iter()).all(|v| T::is_finite_impl(v)) {
         return Err(LinalgError::NotFinite);
     }
-    let zero = T::zero_impl();
-    let cols = x.len() / n;
-    for k in 0..n {
-        let col = &lu[k * n..(k + 1) * n];
-        let mut p = k;
-        for i in k + 1..n {
-            if abs1(&col[i]) > abs1(&col[p]) {
-                p = i;
-            }
-        }
-        if col[p] == zero {
-            return Err(LinalgError::Singular);
-        }
-        // Row swap, then the multipliers lᵢ = aᵢₖ/aₖₖ (kept below the
-        // pivot) and the column updates aᵢⱼ −= lᵢ aₖⱼ (by columns).
+    // The row swap and the column update of each step applied to the
+    // right-hand sides as the factorisation goes.
+    eliminate(lu, n, |k, p, multipliers| {
         if p != k {
-            for m in [&mut *lu, &mut *x] {
-                m.chunks_exact_mut(n).for_each(|c| c.swap(k, p));
-            }
+            x.chunks_exact_mut(n).for_each(|c| c.swap(k, p));
         }
-        let (done, rest) = lu.split_at_mut((k + 1) * n);
-        let col = &mut done[k * n..];
-        let pivot = col[k].clone();
-        for v in &mut col[k + 1..] {
-            *v = div(v, &pivot);
-        }
-        let multipliers = &col[k + 1..];
-        let update = |c: &mut [T]| {
-            let t = c[k].clone();
-            for (ci, li) in c[k + 1..].iter_mut().zip(multipliers) {
-                *ci = sub(ci, &mul(li, &t));
-            }
-        };
-        rest.chunks_exact_mut(n).for_each(update);
-        x.chunks_exact_mut(n).for_each(update);
-    }
-    // U x = y, column by column of the right-hand side.
-    for j in 0..cols {
-        let c = &mut x[j * n..(j + 1) * n];
-        for k in (0..n).rev() {
-            let u = &lu[k * n..(k + 1) * n];
-            c[k] = div(&c[k], &u[k]);
-            let t = c[k].clone();
-            for i in 0..k {
-                c[i] = sub(&c[i], &mul(&u[i], &t));
-            }
-        }
-    }
+        x.chunks_exact_mut(n)
+            .for_each(|c| subtract_multiples(c, k, multipliers));
+    })?;
+    back_substitute(lu, n, x);
     if x.iter().all(|v| T::is_finite_impl(v)) {
         Ok(())
     } else {
