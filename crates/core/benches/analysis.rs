@@ -213,5 +213,25 @@ fn sweep(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, modes, responses, simulation, sweep);
+/// The fit's evaluations (the bench/compare case 6 parameters, 60 points):
+/// the response at a trial point, then its derivatives.
+fn fit(c: &mut Criterion) {
+    use bodyvib_core::fit::sensitivity::Plan;
+    let model = presets::load("seated7").unwrap();
+    let names = ["k1z", "c1z", "k4z", "c4z", "kt1", "kt2", "ct1", "ct2"];
+    let plan = Plan::new(&model, &names, &Excitation::All).unwrap();
+    let f = grid(0.5, 20.0, 60, Spacing::Log).unwrap();
+    let x = [1.3, 0.7, 1.2, 0.8, 1.5, 0.7, 1.2, 0.9];
+    let mut g = c.benchmark_group("seated7 fit: one evaluation of 8 parameters at 60 points");
+    g.bench_function("response (the residuals' part)", |b| {
+        b.iter(|| plan.response(&model, black_box(&x), &f).unwrap())
+    });
+    let r = plan.response(&model, &x, &f).unwrap();
+    g.bench_function("derivatives (the Jacobian's part)", |b| {
+        b.iter(|| black_box(&r).sensitivity().unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, modes, responses, simulation, sweep, fit);
 criterion_main!(benches);

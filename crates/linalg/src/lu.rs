@@ -95,25 +95,29 @@ pub fn lu_solve_transposed_in_place<T: ComplexField>(
     x: &mut [T],
 ) -> Result<(), LinalgError> {
     check_solve(lu, n, pivots, x)?;
-    for c in x.chunks_exact_mut(n) {
-        // Column k of the factors holds U's column k above the diagonal
-        // (Uᵀ's row k) and L's column k below it (Lᵀ's row k).
-        for k in 0..n {
-            let u = &lu[k * n..(k + 1) * n];
-            let mut v = c[k].clone();
-            for i in 0..k {
-                v = sub(&v, &mul(&u[i], &c[i]));
-            }
-            c[k] = div(&v, &u[k]);
-        }
-        for k in (0..n).rev() {
-            let l = &lu[k * n..(k + 1) * n];
-            let mut v = c[k].clone();
+    let one = T::one_impl();
+    // By steps k, each applied to every column (independent updates, not
+    // a chain of dot products). Uᵀ's column k is U's row k, entries
+    // lu[i·n + k] for i > k; Lᵀ's column k is L's row k, i < k.
+    for k in 0..n {
+        let inv = div(&one, &lu[k * n + k]);
+        for c in x.chunks_exact_mut(n) {
+            c[k] = mul(&c[k], &inv);
+            let t = c[k].clone();
             for i in k + 1..n {
-                v = sub(&v, &mul(&l[i], &c[i]));
+                c[i] = sub(&c[i], &mul(&lu[i * n + k], &t));
             }
-            c[k] = v;
         }
+    }
+    for k in (0..n).rev() {
+        for c in x.chunks_exact_mut(n) {
+            let t = c[k].clone();
+            for i in 0..k {
+                c[i] = sub(&c[i], &mul(&lu[i * n + k], &t));
+            }
+        }
+    }
+    for c in x.chunks_exact_mut(n) {
         for (k, &p) in pivots.iter().enumerate().rev() {
             c.swap(k, p);
         }

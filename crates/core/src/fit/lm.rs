@@ -61,8 +61,48 @@ pub struct Outcome {
 /// Residuals and their Jacobian at a point, or why they cannot be had there.
 pub type Evaluation<E> = Result<(Vec<f64>, Mat<f64>), E>;
 
+/// A least-squares problem whose Jacobian is asked for only at the points
+/// the solver moves to: a trial point that is rejected costs its residuals
+/// alone, and the Jacobian may reuse what the residuals computed.
+pub trait LeastSquares {
+    /// Why a point has no residuals.
+    type Error;
+    /// r(x); x becomes the point [`LeastSquares::jacobian`] is asked at.
+    ///
+    /// # Errors
+    /// Whatever makes r(x) unavailable; the solver treats it as a step too
+    /// long (except at the start).
+    fn residuals(&mut self, x: &[f64]) -> Result<Vec<f64>, Self::Error>;
+    /// The Jacobian (residuals × variables) at the point of the last
+    /// successful [`LeastSquares::residuals`].
+    ///
+    /// # Errors
+    /// As [`LeastSquares::residuals`].
+    fn jacobian(&mut self) -> Result<Mat<f64>, Self::Error>;
+}
+
+/// A closure giving residuals and Jacobian together, as a [`LeastSquares`].
+struct Together<'f, E> {
+    eval: &'f mut dyn FnMut(&[f64]) -> Evaluation<E>,
+    jacobian: Option<Mat<f64>>,
+}
+
+impl<E> LeastSquares for Together<'_, E> {
+    type Error = E;
+    fn residuals(&mut self, x: &[f64]) -> Result<Vec<f64>, E> {
+        let (r, j) = (self.eval)(x)?;
+        self.jacobian = Some(j);
+        Ok(r)
+    }
+    fn jacobian(&mut self) -> Result<Mat<f64>, E> {
+        // Always there: the solver asks only after a successful `residuals`.
+        Ok(self.jacobian.take().unwrap_or_else(|| Mat::zeros(0, 0)))
+    }
+}
+
 /// Minimises ½‖r(x)‖² over lower ≤ x ≤ upper from `x0` (clamped into the
-/// box). A trial point where `eval` fails is treated as a step too long.
+/// box), `eval` giving the residuals and their Jacobian together: as
+/// [`solve`].
 ///
 /// # Errors
 /// The error of `eval` at the start, which has nothing to fall back on.
@@ -92,6 +132,46 @@ pub fn minimise<E>(
     upper: &[f64],
     options: &Options,
 ) -> Result<Outcome, E> {
+    let mut problem = Together {
+        eval,
+        jacobian: None,
+    };
+    solve(&mut problem, x0, lower, upper, options)
+}
+
+/// Minimises ½‖r(x)‖² over lower ≤ x ≤ upper from `x0` (clamped into the
+/// box). A trial point whose residuals fail is treated as a step too long;
+/// the Jacobian is asked for at the start and after each step taken.
+///
+/// # Errors
+/// The error of `problem` at the start, which has nothing to fall back on.
+///
+/// # Example
+/// r = (x − 3, 2(y + 1)) in [0, 2] × [0, 5]: the box's nearest point (2, 0).
+/// ```
+/// use bodyvib_core::fit::lm::{LeastSquares, Options, solve};
+/// use faer::Mat;
+/// struct Box2;
+/// impl LeastSquares for Box2 {
+///     type Error = ();
+///     fn residuals(&mut self, x: &[f64]) -> Result<Vec<f64>, ()> {
+///         Ok(vec![x[0] - 3.0, 2.0 * (x[1] + 1.0)])
+///     }
+///     fn jacobian(&mut self) -> Result<Mat<f64>, ()> {
+///         Ok(Mat::from_fn(2, 2, |i, k| if i == k { [1.0, 2.0][i] } else { 0.0 }))
+///     }
+/// }
+/// let out = solve(&mut Box2, &[1.0, 4.0], &[0.0, 0.0], &[2.0, 5.0], &Options::default())?;
+/// assert_eq!(out.x, vec![2.0, 0.0]);
+/// # Ok::<(), ()>(())
+/// ```
+pub fn solve<P: LeastSquares + ?Sized>(
+    problem: &mut P,
+    x0: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+    options: &Options,
+) -> Result<Outcome, P::Error> {
     let clamp = |x: &[f64]| -> Vec<f64> {
         x.iter()
             .zip(lower.iter().zip(upper))
@@ -99,7 +179,8 @@ pub fn minimise<E>(
             .collect()
     };
     let mut x = clamp(x0);
-    let (mut r, mut j) = eval(&x)?;
+    let mut r = problem.residuals(&x)?;
+    let mut j = problem.jacobian()?;
     let mut evaluations = 1;
     let half_norm = |r: &[f64]| 0.5 * r.iter().map(|v| v * v).sum::<f64>();
     let mut cost = half_norm(&r);
@@ -153,15 +234,18 @@ pub fn minimise<E>(
         let predicted = -(0..n).map(|i| g[i] * step[i]).sum::<f64>()
             - 0.5 * jd.iter().map(|v| v * v).sum::<f64>();
         evaluations += 1;
-        let accepted = match eval(&trial) {
-            Ok((r_new, j_new)) => {
+        let accepted = match problem.residuals(&trial) {
+            Ok(r_new) => {
                 let cost_new = half_norm(&r_new);
                 let rho = if predicted > 0.0 {
                     (cost - cost_new) / predicted
                 } else {
                     -1.0
                 };
-                if rho > 0.0 && cost_new.is_finite() {
+                let taken = (rho > 0.0 && cost_new.is_finite())
+                    .then(|| problem.jacobian().ok())
+                    .flatten();
+                if let Some(j_new) = taken {
                     let small = cost - cost_new <= options.cost_tolerance * cost;
                     x = trial;
                     (r, j, cost) = (r_new, j_new, cost_new);

@@ -7,6 +7,7 @@
 //! hypercube ([`starts`]), targets from CSV and the built-in references
 //! ([`target`]), and the report of a fit ([`report`]).
 
+mod blocks;
 mod fitted;
 pub mod lm;
 pub mod problem;

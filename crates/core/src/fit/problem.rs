@@ -13,8 +13,8 @@
 use faer::{Mat, c64};
 
 use super::fitted::{Fitted, covariance, covariance_known};
-use super::lm::{self, Options};
-use super::sensitivity::{Plan, SensitivityError};
+use super::lm::{self, LeastSquares, Options};
+use super::sensitivity::{Plan, Response, SensitivityError};
 use crate::frf::Excitation;
 use crate::model::Model;
 
@@ -224,58 +224,14 @@ impl<'a> Problem<'a> {
     /// parameter within its bounds; [`FitError::Sensitivity`] when the
     /// response cannot be computed at the start.
     pub fn solve(&self, start: &[f64], options: &Options) -> Result<Fitted, FitError> {
-        let (model, curves, free, points) = (self.model, self.curves, self.free, self.points);
+        let (curves, free) = (self.curves, self.free);
         let within = |(x, f): (&f64, &Free)| *x >= f.lower && *x <= f.upper;
         if start.len() != free.len() || !start.iter().zip(free).all(within) {
             return Err(FitError::BadStart);
         }
-        let (all, output_index, plan) = (&self.all, &self.output_index, &self.plan);
-        let at = |f: f64| all.partition_point(|x| *x < f);
-        let mut eval = |u: &[f64]| -> Result<(Vec<f64>, Mat<f64>), FitError> {
-            let x: Vec<f64> = u.iter().map(|v| v.exp()).collect();
-            let s = plan.at(model, &x, all)?;
-            let np = x.len();
-            let mut r = Vec::with_capacity(points);
-            // The Jacobian's rows, one after another.
-            let mut rows: Vec<f64> = Vec::with_capacity(points * np);
-            let mut dh: Vec<c64> = Vec::with_capacity(np);
-            for (curve, out) in curves.iter().zip(output_index) {
-                for (k, &f) in curve.frequency_hz.iter().enumerate() {
-                    let i = at(f);
-                    let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
-                    // The model's value and its derivatives in u.
-                    dh.clear();
-                    let h = match out {
-                        None => {
-                            dh.extend((0..np).map(|p| s.d_force[p][i] / -w2 * x[p]));
-                            s.force[i] / -w2
-                        }
-                        Some(o) => {
-                            dh.extend((0..np).map(|p| s.d_outputs[p][*o][i] * x[p]));
-                            s.outputs[*o][i]
-                        }
-                    };
-                    let w = curve.weight[k];
-                    let m = curve.magnitude[k];
-                    match &curve.phase_deg {
-                        Some(phase) => {
-                            let measured = c64::from_polar(m, phase[k].to_radians());
-                            let z = (h - measured) / m * w;
-                            r.push(z.re);
-                            r.push(z.im);
-                            rows.extend(dh.iter().map(|d| d.re / m * w));
-                            rows.extend(dh.iter().map(|d| d.im / m * w));
-                        }
-                        None => {
-                            let hn = h.norm();
-                            r.push((hn / m).ln() * w);
-                            rows.extend(dh.iter().map(|d| (h.conj() * d).re / (hn * hn) * w));
-                        }
-                    }
-                }
-            }
-            let j = Mat::from_fn(r.len(), np, |a, b| rows[a * np + b]);
-            Ok((r, j))
+        let mut objective = Objective {
+            problem: self,
+            at: None,
         };
         let lower: Vec<f64> = free.iter().map(|f| f.lower.ln()).collect();
         let upper: Vec<f64> = free.iter().map(|f| f.upper.ln()).collect();
@@ -283,7 +239,7 @@ impl<'a> Problem<'a> {
             .iter()
             .map(|v| v.max(f64::MIN_POSITIVE).ln())
             .collect();
-        let out = lm::minimise(&mut eval, &u0, &lower, &upper, options)?;
+        let out = lm::solve(&mut objective, &u0, &lower, &upper, options)?;
         let m = out.residuals.len().max(1);
         let cov = if curves.iter().all(|c| c.standard_deviations) {
             covariance_known(&out.jacobian)
@@ -322,6 +278,96 @@ impl<'a> Problem<'a> {
             std_error,
             correlation,
         })
+    }
+}
+
+/// The residuals of a [`Problem`] in u = ln x, and their Jacobian from the
+/// response kept at the last point.
+struct Objective<'p, 'a> {
+    problem: &'p Problem<'a>,
+    at: Option<(Vec<f64>, Response<'p>)>,
+}
+
+impl Objective<'_, '_> {
+    /// Calls `each(curve, k, i, output)` for every point k of every curve,
+    /// i its frequency's place among all the frequencies, `output` the
+    /// curve's (`None` for the apparent mass).
+    fn points(&self, mut each: impl FnMut(&Curve, usize, usize, Option<usize>)) {
+        let p = self.problem;
+        for (curve, out) in p.curves.iter().zip(&p.output_index) {
+            for (k, f) in curve.frequency_hz.iter().enumerate() {
+                each(curve, k, p.all.partition_point(|x| x < f), *out);
+            }
+        }
+    }
+}
+
+/// The apparent mass F/(−ω² · input displacement) from the force.
+fn per_acceleration(force: c64, f_hz: f64) -> c64 {
+    force / -(2.0 * std::f64::consts::PI * f_hz).powi(2)
+}
+
+impl LeastSquares for Objective<'_, '_> {
+    type Error = FitError;
+
+    fn residuals(&mut self, u: &[f64]) -> Result<Vec<f64>, FitError> {
+        let p = self.problem;
+        let x: Vec<f64> = u.iter().map(|v| v.exp()).collect();
+        let response = p.plan.response(p.model, &x, &p.all)?;
+        let mut r = Vec::with_capacity(p.points);
+        self.points(|curve, k, i, out| {
+            let h = match out {
+                None => per_acceleration(response.force()[i], p.all[i]),
+                Some(o) => response.outputs()[o][i],
+            };
+            let (w, m) = (curve.weight[k], curve.magnitude[k]);
+            match &curve.phase_deg {
+                Some(phase) => {
+                    let z = (h - c64::from_polar(m, phase[k].to_radians())) / m * w;
+                    r.extend([z.re, z.im]);
+                }
+                None => r.push((h.norm() / m).ln() * w),
+            }
+        });
+        self.at = Some((x, response));
+        Ok(r)
+    }
+
+    fn jacobian(&mut self) -> Result<Mat<f64>, FitError> {
+        let p = self.problem;
+        let Some((x, response)) = &self.at else {
+            return Ok(Mat::zeros(0, p.free.len()));
+        };
+        let s = response.sensitivity()?;
+        let np = x.len();
+        // The rows one after another; the derivatives in u, ∂H/∂uᵢ = xᵢ ∂H/∂xᵢ.
+        let mut rows: Vec<f64> = Vec::with_capacity(p.points * np);
+        let mut dh: Vec<c64> = Vec::with_capacity(np);
+        self.points(|curve, k, i, out| {
+            dh.clear();
+            let h = match out {
+                None => {
+                    let f = p.all[i];
+                    dh.extend((0..np).map(|q| per_acceleration(s.d_force[q][i], f) * x[q]));
+                    per_acceleration(s.force[i], f)
+                }
+                Some(o) => {
+                    dh.extend((0..np).map(|q| s.d_outputs[q][o][i] * x[q]));
+                    s.outputs[o][i]
+                }
+            };
+            let (w, m) = (curve.weight[k], curve.magnitude[k]);
+            if curve.phase_deg.is_some() {
+                rows.extend(dh.iter().map(|d| d.re / m * w));
+                rows.extend(dh.iter().map(|d| d.im / m * w));
+            } else {
+                let h2 = h.norm_sqr();
+                rows.extend(dh.iter().map(|d| (h.conj() * d).re / h2 * w));
+            }
+        });
+        Ok(Mat::from_fn(rows.len() / np.max(1), np, |a, b| {
+            rows[a * np + b]
+        }))
     }
 }
 

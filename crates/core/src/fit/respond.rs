@@ -1,210 +1,208 @@
-//! The frequency loop of the sensitivities: at each s = jω one LU
-//! factorisation of D(s) solving for Q and for the adjoint vectors
-//! Λ = D⁻ᵀ[b, c₁ …] together, so that each parameter costs a sparse product
-//! ∂b + ∂D Q and a few dot products (bᵀ∂Q = −Λ_bᵀ(∂b + ∂D Q)), not a solve;
-//! the blocks' real parts are applied to complex vectors without forming
-//! ∂D(s).
+//! The frequency loop of the sensitivities, in two halves.
+//!
+//! [`Point::of`] factorises D(s) at each frequency and solves for Q: the
+//! response, all a fit's residuals need at a trial point. The factors are
+//! kept, and [`Point::derivatives`] solves with them for the adjoint
+//! vectors Λ = D⁻ᵀ[b, c₁ …], so that each parameter costs a sparse product
+//! ∂b + ∂D Q and a few dot products (bᵀ∂Q = −Λ_bᵀ(∂b + ∂D Q)), not a solve.
+//! K, C and M from energies are symmetric, D = Dᵀ, and Λ_b = D⁻¹b = −Q
+//! needs no solve at all.
 
 use faer::c64;
 
-use super::sensitivity::{Parts, Sensitivity, SensitivityError};
+use super::blocks::{Reduced, Sparse};
 use crate::error::AnalysisError;
 
-/// A set of blocks with the inputs' motion e applied: column-major n×n
-/// K, C, M; the n-vectors Kqu e, Cqu e, Mqu e; eᵀKuu e, eᵀCuu e, eᵀMuu e;
-/// each output's coordinate gains and its input gains · e.
-#[derive(Clone)]
-pub(super) struct Reduced {
-    k: Vec<f64>,
-    c: Vec<f64>,
-    m: Vec<f64>,
-    kq: Vec<f64>,
-    cq: Vec<f64>,
-    mq: Vec<f64>,
-    uu: [f64; 3],
+/// The factors of D(s), Q and the response at each frequency.
+pub(super) struct Point {
+    n: usize,
+    frequency_hz: Vec<f64>,
+    s: Vec<c64>,
+    factors: Vec<c64>,
+    pivots: Vec<usize>,
+    b: Vec<c64>,
+    q: Vec<c64>,
     gains: Vec<Vec<f64>>,
-    input: Vec<f64>,
-    /// The entries where K, C or M is not zero, (row, column, k, c, m): a
-    /// parameter's derivative touches a few (a spring's ends).
-    nonzero: Vec<(usize, usize, f64, f64, f64)>,
+    symmetric: bool,
+    /// Force of the inputs on the body per unit input displacement (N/m).
+    pub(super) force: Vec<c64>,
+    /// `outputs[o][k]`: output o at frequency k.
+    pub(super) outputs: Vec<Vec<c64>>,
 }
 
-impl Reduced {
-    pub(super) fn of(p: &Parts, e: &[f64]) -> Reduced {
-        let n = p.k.nrows();
-        let square =
-            |x: &faer::Mat<f64>| -> Vec<f64> { (0..n * n).map(|k| x[(k % n, k / n)]).collect() };
-        let times_e = |x: &faer::Mat<f64>| -> Vec<f64> {
-            (0..n)
-                .map(|i| e.iter().enumerate().map(|(j, ej)| x[(i, j)] * ej).sum())
-                .collect()
-        };
-        let quadratic = |x: &faer::Mat<f64>| -> f64 {
-            (0..e.len())
-                .flat_map(|i| (0..e.len()).map(move |j| (i, j)))
-                .map(|(i, j)| x[(i, j)] * e[i] * e[j])
-                .sum()
-        };
-        let nonzero = (0..n * n)
-            .map(|k| (k % n, k / n))
-            .map(|(i, j)| (i, j, p.k[(i, j)], p.c[(i, j)], p.m[(i, j)]))
-            .filter(|(_, _, k, c, m)| *k != 0.0 || *c != 0.0 || *m != 0.0)
-            .collect();
-        Reduced {
-            nonzero,
-            k: square(&p.k),
-            c: square(&p.c),
-            m: square(&p.m),
-            kq: times_e(&p.kqu),
-            cq: times_e(&p.cqu),
-            mq: times_e(&p.mqu),
-            uu: [quadratic(&p.kuu), quadratic(&p.cuu), quadratic(&p.muu)],
-            gains: p.gains.clone(),
-            input: (p.input_gains.iter())
-                .map(|g| g.iter().zip(e).map(|(a, b)| a * b).sum())
-                .collect(),
-        }
-    }
-
-    /// self += a · other (the blocks; `nonzero` is left as it was, since
-    /// only a derivative's is used).
-    pub(super) fn axpy(&mut self, a: f64, other: &Reduced) {
-        let add = |x: &mut [f64], y: &[f64]| x.iter_mut().zip(y).for_each(|(u, v)| *u += a * v);
-        add(&mut self.k, &other.k);
-        add(&mut self.c, &other.c);
-        add(&mut self.m, &other.m);
-        add(&mut self.kq, &other.kq);
-        add(&mut self.cq, &other.cq);
-        add(&mut self.mq, &other.mq);
-        add(&mut self.uu, &other.uu);
-        for (x, y) in self.gains.iter_mut().zip(&other.gains) {
-            add(x, y);
-        }
-        add(&mut self.input, &other.input);
-    }
-
-    /// b(s) into `out`.
-    fn b(&self, s: c64, out: &mut [c64]) {
-        let s2 = s * s;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = c64::new(self.kq[i], 0.0) + s * self.cq[i] + s2 * self.mq[i];
-        }
-    }
-
-    /// eᵀBuu(s)e.
-    fn uu(&self, s: c64) -> c64 {
-        c64::new(self.uu[0], 0.0) + s * self.uu[1] + s * s * self.uu[2]
-    }
-
-    /// out += D(s) q, D(s) = K + sC + s²M, over the entries that are not
-    /// zero.
-    fn d_times(&self, s: c64, q: &[c64], out: &mut [c64]) {
-        let s2 = s * s;
-        for &(i, j, k, c, m) in &self.nonzero {
-            out[i] += (c64::new(k, 0.0) + s * c + s2 * m) * q[j];
-        }
-    }
-}
-
-fn dot_real(a: &[f64], b: &[c64]) -> c64 {
-    a.iter().zip(b).map(|(x, y)| y * *x).sum()
-}
+/// ∂force/∂xᵢ (`[i][k]`) and ∂output/∂xᵢ (`[i][o][k]`).
+pub(super) type Derivatives = (Vec<Vec<c64>>, Vec<Vec<Vec<c64>>>);
 
 fn dot(a: &[c64], b: &[c64]) -> c64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// The response and its derivatives from the blocks and theirs.
-pub(super) fn respond(
-    parameters: &[&str],
-    base: &Parts,
-    derivatives: &[Parts],
-    e: &[f64],
-    frequencies_hz: &[f64],
-) -> Result<Sensitivity, SensitivityError> {
-    let r0 = Reduced::of(base, e);
-    let rs: Vec<Reduced> = derivatives.iter().map(|d| Reduced::of(d, e)).collect();
-    respond_reduced(parameters, &r0, &rs, frequencies_hz)
-}
-
-/// As [`respond`], from blocks with the inputs' motion applied.
-pub(super) fn respond_reduced(
-    parameters: &[&str],
-    r0: &Reduced,
-    rs: &[Reduced],
-    frequencies_hz: &[f64],
-) -> Result<Sensitivity, SensitivityError> {
-    let n = r0.kq.len();
-    let p = rs.len();
-    let outs = r0.gains.len();
-    let points = frequencies_hz.len();
-    let mut out = Sensitivity {
-        parameters: parameters.iter().map(|p| p.to_string()).collect(),
-        frequency_hz: frequencies_hz.to_vec(),
-        force: Vec::with_capacity(points),
-        d_force: vec![Vec::with_capacity(points); p],
-        outputs: vec![Vec::with_capacity(points); outs],
-        d_outputs: vec![vec![Vec::with_capacity(points); outs]; p],
-    };
-    let zero = c64::new(0.0, 0.0);
-    // The adjoint columns: Λ = D⁻ᵀ [b, c₁ … c_outs], so that bᵀ∂Q and cᵀ∂Q
-    // are −Λᵀ(∂b + ∂D Q): one solve a quantity, not a parameter. K, C and M
-    // from energies are symmetric, D = Dᵀ, and Q and Λ come from one
-    // factorisation; otherwise Dᵀ is factorised too.
-    let symmetric = [&r0.k, &r0.c, &r0.m]
-        .iter()
-        .all(|x| (0..n).all(|i| (0..i).all(|j| x[j * n + i] == x[i * n + j])));
-    let adjoint = outs + 1;
-    let mut lu = vec![zero; n * n];
-    let mut lu_t = vec![zero; n * n];
-    let mut x = vec![zero; n * (1 + adjoint)];
-    let mut b = vec![zero; n];
-    let mut db = vec![zero; n];
-    let mut rhs = vec![zero; n];
-    for &f in frequencies_hz {
-        let s = c64::new(0.0, 2.0 * std::f64::consts::PI * f);
-        let s2 = s * s;
-        for (k, v) in lu.iter_mut().enumerate() {
-            *v = c64::new(r0.k[k], 0.0) + s * r0.c[k] + s2 * r0.m[k];
-        }
-        r0.b(s, &mut b);
-        for i in 0..n {
-            x[i] = -b[i];
-            x[n + i] = b[i];
-            for o in 0..outs {
-                x[n * (2 + o) + i] = c64::new(r0.gains[o][i], 0.0);
+impl Point {
+    /// The response of the blocks `r0` at `frequencies_hz`.
+    ///
+    /// # Errors
+    /// [`AnalysisError::Singular`] at a frequency where D(s) is.
+    pub(super) fn of(r0: &Reduced, frequencies_hz: &[f64]) -> Result<Point, AnalysisError> {
+        let (n, points, outs) = (r0.n, frequencies_hz.len(), r0.gains.len());
+        let zero = c64::new(0.0, 0.0);
+        let mut p = Point {
+            n,
+            frequency_hz: frequencies_hz.to_vec(),
+            s: (frequencies_hz.iter())
+                .map(|f| c64::new(0.0, 2.0 * std::f64::consts::PI * f))
+                .collect(),
+            factors: vec![zero; points * n * n],
+            pivots: vec![0; points * n],
+            b: vec![zero; points * n],
+            q: vec![zero; points * n],
+            gains: r0.gains.clone(),
+            symmetric: r0.symmetric(),
+            force: Vec::with_capacity(points),
+            outputs: vec![Vec::with_capacity(points); outs],
+        };
+        let chunks = (p.factors.chunks_exact_mut(n * n))
+            .zip(p.pivots.chunks_exact_mut(n))
+            .zip(p.b.chunks_exact_mut(n).zip(p.q.chunks_exact_mut(n)));
+        for (((lu, pivots), (b, q)), (&s, &f)) in chunks.zip(p.s.iter().zip(frequencies_hz)) {
+            r0.d(s, lu);
+            r0.b(s, b);
+            q.iter_mut().zip(&*b).for_each(|(q, b)| *q = -b);
+            let singular = |_| AnalysisError::Singular(f);
+            bodyvib_linalg::lu_in_place(lu, n, pivots).map_err(singular)?;
+            bodyvib_linalg::lu_solve_in_place(lu, n, pivots, q).map_err(singular)?;
+            p.force.push(r0.uu(s) + dot(b, q));
+            for (o, out) in p.outputs.iter_mut().enumerate() {
+                let y: c64 = r0.gains[o].iter().zip(&*q).map(|(g, q)| q * g).sum();
+                out.push(y + r0.input[o]);
             }
         }
-        let singular = |_| AnalysisError::Singular(f);
-        if symmetric {
-            bodyvib_linalg::solve_in_place(&mut lu, n, &mut x).map_err(singular)?;
-        } else {
-            for i in 0..n {
-                for j in 0..n {
-                    lu_t[j * n + i] = lu[i * n + j];
+        Ok(p)
+    }
+
+    pub(super) fn frequency_hz(&self) -> &[f64] {
+        &self.frequency_hz
+    }
+
+    /// The derivatives of the response with respect to the factors whose
+    /// blocks' derivatives are `rs`.
+    ///
+    /// # Errors
+    /// [`AnalysisError::Singular`] where the adjoint solve overflows.
+    pub(super) fn derivatives(&self, rs: &[Sparse]) -> Result<Derivatives, AnalysisError> {
+        let (n, points, outs) = (self.n, self.s.len(), self.gains.len());
+        let zero = c64::new(0.0, 0.0);
+        // By frequency, then parameter (then output): written in order.
+        let mut d_force = vec![zero; points * rs.len()];
+        let mut d_outputs = vec![zero; points * rs.len() * outs];
+        // The adjoint columns: [b,] c₁ … c_outs, b only when D ≠ Dᵀ.
+        let first = usize::from(!self.symmetric);
+        let mut lambda = vec![zero; n * (first + outs)];
+        let mut rhs = vec![zero; n];
+        for k in 0..points {
+            let (s, lu) = (self.s[k], &self.factors[k * n * n..(k + 1) * n * n]);
+            let (b, q) = (&self.b[k * n..(k + 1) * n], &self.q[k * n..(k + 1) * n]);
+            let pivots = &self.pivots[k * n..(k + 1) * n];
+            if first == 1 {
+                lambda[..n].copy_from_slice(b);
+            }
+            for (o, g) in self.gains.iter().enumerate() {
+                let col = &mut lambda[n * (first + o)..n * (first + o + 1)];
+                col.iter_mut()
+                    .zip(g)
+                    .for_each(|(l, g)| *l = c64::new(*g, 0.0));
+            }
+            bodyvib_linalg::lu_solve_transposed_in_place(lu, n, pivots, &mut lambda)
+                .map_err(|_| AnalysisError::Singular(self.frequency_hz[k]))?;
+            let force_lambda: &[c64] = if first == 1 { &lambda[..n] } else { q };
+            // Λ_b = −Q when D = Dᵀ, so −Λ_bᵀ rhs is +Qᵀ rhs.
+            let sign = if first == 1 { -1.0 } else { 1.0 };
+            for (i, r) in rs.iter().enumerate() {
+                // rhs = ∂b + ∂D Q, and ∂Q = −D⁻¹ rhs.
+                let bq = r.rhs(s, q, &mut rhs);
+                let on_rows = |l: &[c64]| -> c64 { r.rows.iter().map(|&j| l[j] * rhs[j]).sum() };
+                d_force[k * rs.len() + i] = r.uu(s) + bq + on_rows(force_lambda) * sign;
+                for o in 0..outs {
+                    let l = &lambda[n * (first + o)..n * (first + o + 1)];
+                    d_outputs[(k * rs.len() + i) * outs + o] =
+                        r.gain(o, q) - on_rows(l) + r.input[o];
                 }
             }
-            let (first, rest) = x.split_at_mut(n);
-            bodyvib_linalg::solve_in_place(&mut lu, n, first).map_err(singular)?;
-            bodyvib_linalg::solve_in_place(&mut lu_t, n, rest).map_err(singular)?;
         }
-        let (q, lambda) = x.split_at(n);
-        out.force.push(r0.uu(s) + dot(&b, q));
-        for o in 0..outs {
-            out.outputs[o].push(dot_real(&r0.gains[o], q) + r0.input[o]);
-        }
-        for (i, r) in rs.iter().enumerate() {
-            // rhs = ∂b + ∂D Q, and ∂Q = −D⁻¹ rhs.
-            r.b(s, &mut db);
-            rhs.copy_from_slice(&db);
-            r.d_times(s, q, &mut rhs);
-            let force_lambda = &lambda[..n];
-            out.d_force[i].push(r.uu(s) + dot(&db, q) - dot(force_lambda, &rhs));
-            for o in 0..outs {
-                let l = &lambda[n * (1 + o)..n * (2 + o)];
-                out.d_outputs[i][o].push(dot_real(&r.gains[o], q) - dot(l, &rhs) + r.input[o]);
+        let d_force = (0..rs.len())
+            .map(|i| (0..points).map(|k| d_force[k * rs.len() + i]).collect())
+            .collect();
+        let d_outputs = (0..rs.len())
+            .map(|i| {
+                (0..outs)
+                    .map(|o| {
+                        let at = |k: usize| d_outputs[(k * rs.len() + i) * outs + o];
+                        (0..points).map(at).collect()
+                    })
+                    .collect()
+            })
+            .collect();
+        Ok((d_force, d_outputs))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frf::{Excitation, excitation_vector};
+
+    /// seated7's blocks with the named parameters scaled.
+    fn blocks(scaled: &[(&str, f64)]) -> Reduced {
+        let m = crate::presets::load("seated7").unwrap();
+        let factors: Vec<f64> = (m.parameters.iter())
+            .map(|p| scaled.iter().find(|s| s.0 == p.name).map_or(1.0, |s| s.1))
+            .collect();
+        let at = m.parameter_values_scaled(&factors).unwrap();
+        let sys = m.assemble_with(&at).unwrap();
+        let (e, _) = excitation_vector(&sys, &Excitation::All).unwrap();
+        Reduced::of(&sys, &e)
+    }
+
+    /// The derivatives along `d` against central differences of the
+    /// response of r0 ± h d.
+    fn check(r0: &Reduced, d: &Reduced) {
+        let f = [0.7, 2.0, 4.5, 9.0, 17.0];
+        let p = Point::of(r0, &f).unwrap();
+        let (d_force, d_outputs) = p.derivatives(&[Sparse::of(d)]).unwrap();
+        let h = 1e-6;
+        let moved = |a: f64| {
+            let mut r = r0.clone();
+            r.axpy(a, d);
+            Point::of(&r, &f).unwrap()
+        };
+        let (up, down) = (moved(h), moved(-h));
+        for k in 0..f.len() {
+            let fd = (up.force[k] - down.force[k]) / (2.0 * h);
+            let tol = 1e-6 * (fd.norm() + p.force[k].norm());
+            assert!((d_force[0][k] - fd).norm() < tol, "force at {} Hz", f[k]);
+            for (o, d) in d_outputs[0].iter().enumerate() {
+                let fd = (up.outputs[o][k] - down.outputs[o][k]) / (2.0 * h);
+                let tol = 1e-6 * (fd.norm() + p.outputs[o][k].norm());
+                assert!(
+                    (d[k] - fd).norm() < tol,
+                    "output {o} at {} Hz",
+                    f[k]
+                );
             }
         }
     }
-    Ok(out)
+
+    #[test]
+    fn derivatives_equal_central_differences_with_d_symmetric_or_not() {
+        let r0 = blocks(&[]);
+        let other = blocks(&[("m1", 1.3), ("k1z", 0.7), ("c4z", 1.2), ("l1", 1.1)]);
+        let d = Reduced::difference(&other, &r0, 1.0);
+        assert!(r0.symmetric());
+        check(&r0, &d);
+        // A circulatory term makes K, and D, unsymmetric: the adjoint of b
+        // is then solved for rather than taken as −Q.
+        let mut skew = r0.clone();
+        skew.skew_stiffness(0, 1, 0.3);
+        assert!(!skew.symmetric());
+        check(&skew, &d);
+    }
 }

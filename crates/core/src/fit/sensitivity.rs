@@ -20,9 +20,12 @@
 //! accurate for a parameter that enters otherwise (a length in a moment
 //! arm).
 
-use faer::{Mat, c64};
+use std::borrow::Cow;
 
-use super::respond::{Reduced, respond, respond_reduced};
+use faer::c64;
+
+use super::blocks::{Reduced, Sparse};
+use super::respond::Point;
 
 use crate::error::AnalysisError;
 use crate::frf::{Excitation, check_list, excitation_vector};
@@ -49,114 +52,6 @@ pub struct Sensitivity {
     pub outputs: Vec<Vec<c64>>,
     /// ∂output/∂xᵢ: `d_outputs[i][o][k]` for parameter i, output o, frequency k.
     pub d_outputs: Vec<Vec<Vec<c64>>>,
-}
-
-/// Blocks and output gains of one assembly, as plain matrices.
-#[derive(Clone)]
-pub(super) struct Parts {
-    pub(super) k: Mat<f64>,
-    pub(super) c: Mat<f64>,
-    pub(super) m: Mat<f64>,
-    pub(super) kqu: Mat<f64>,
-    pub(super) cqu: Mat<f64>,
-    pub(super) mqu: Mat<f64>,
-    pub(super) kuu: Mat<f64>,
-    pub(super) cuu: Mat<f64>,
-    pub(super) muu: Mat<f64>,
-    pub(super) gains: Vec<Vec<f64>>,
-    pub(super) input_gains: Vec<Vec<f64>>,
-}
-
-impl Parts {
-    fn of(sys: &System) -> Parts {
-        Parts {
-            k: sys.stiffness.qq.clone(),
-            c: sys.damping.qq.clone(),
-            m: sys.mass.qq.clone(),
-            kqu: sys.stiffness.qu.clone(),
-            cqu: sys.damping.qu.clone(),
-            mqu: sys.mass.qu.clone(),
-            kuu: sys.stiffness.uu.clone(),
-            cuu: sys.damping.uu.clone(),
-            muu: sys.mass.uu.clone(),
-            gains: sys
-                .outputs
-                .iter()
-                .map(|o| o.coordinate_gains.clone())
-                .collect(),
-            input_gains: sys.outputs.iter().map(|o| o.input_gains.clone()).collect(),
-        }
-    }
-
-    /// (a − b) / w, entry by entry.
-    fn difference(a: &Parts, b: &Parts, w: f64) -> Parts {
-        let mat = |x: &Mat<f64>, y: &Mat<f64>| {
-            Mat::from_fn(x.nrows(), x.ncols(), |i, j| (x[(i, j)] - y[(i, j)]) / w)
-        };
-        let vecs = |x: &[Vec<f64>], y: &[Vec<f64>]| -> Vec<Vec<f64>> {
-            x.iter()
-                .zip(y)
-                .map(|(u, v)| u.iter().zip(v).map(|(p, q)| (p - q) / w).collect())
-                .collect()
-        };
-        Parts {
-            k: mat(&a.k, &b.k),
-            c: mat(&a.c, &b.c),
-            m: mat(&a.m, &b.m),
-            kqu: mat(&a.kqu, &b.kqu),
-            cqu: mat(&a.cqu, &b.cqu),
-            mqu: mat(&a.mqu, &b.mqu),
-            kuu: mat(&a.kuu, &b.kuu),
-            cuu: mat(&a.cuu, &b.cuu),
-            muu: mat(&a.muu, &b.muu),
-            gains: vecs(&a.gains, &b.gains),
-            input_gains: vecs(&a.input_gains, &b.input_gains),
-        }
-    }
-
-    /// self += a · other, entry by entry.
-    fn axpy(&mut self, a: f64, other: &Parts) {
-        let mat = |x: &mut Mat<f64>, y: &Mat<f64>| {
-            for j in 0..x.ncols() {
-                for i in 0..x.nrows() {
-                    x[(i, j)] += a * y[(i, j)];
-                }
-            }
-        };
-        mat(&mut self.k, &other.k);
-        mat(&mut self.c, &other.c);
-        mat(&mut self.m, &other.m);
-        mat(&mut self.kqu, &other.kqu);
-        mat(&mut self.cqu, &other.cqu);
-        mat(&mut self.mqu, &other.mqu);
-        mat(&mut self.kuu, &other.kuu);
-        mat(&mut self.cuu, &other.cuu);
-        mat(&mut self.muu, &other.muu);
-        for (x, y) in self.gains.iter_mut().zip(&other.gains) {
-            x.iter_mut().zip(y).for_each(|(u, v)| *u += a * v);
-        }
-        for (x, y) in self.input_gains.iter_mut().zip(&other.input_gains) {
-            x.iter_mut().zip(y).for_each(|(u, v)| *u += a * v);
-        }
-    }
-
-    /// Every entry, for comparisons.
-    fn entries(&self) -> Vec<f64> {
-        let mut out = Vec::new();
-        for x in [
-            &self.k, &self.c, &self.m, &self.kqu, &self.cqu, &self.mqu, &self.kuu, &self.cuu,
-            &self.muu,
-        ] {
-            for j in 0..x.ncols() {
-                for i in 0..x.nrows() {
-                    out.push(x[(i, j)]);
-                }
-            }
-        }
-        out.extend(self.gains.iter().flatten());
-        out.extend(self.input_gains.iter().flatten());
-        out
-    }
 }
 
 fn assembled(model: &Model, factors: &[f64]) -> Result<System, ModelError> {
@@ -234,8 +129,10 @@ pub fn sensitivity_at(
     }
     let sys = assembled(model, &at)?;
     let (e, _) = excitation_vector(&sys, excitation)?;
-    let (base, derivatives) = parts_at(model, &index, &at)?;
-    respond(parameters, &base, &derivatives, &e, frequencies_hz)
+    let (base, derivatives) = reduced_at(model, &index, &at, &e)?;
+    let sparse: Vec<Sparse> = derivatives.iter().map(Sparse::of).collect();
+    let names: Vec<String> = parameters.iter().map(|p| p.to_string()).collect();
+    Response::of(&base, Cow::Owned(sparse), &names, frequencies_hz)?.sensitivity()
 }
 
 fn resolve(model: &Model, parameters: &[&str]) -> Result<Vec<usize>, SensitivityError> {
@@ -262,7 +159,9 @@ pub struct Plan {
     names: Vec<String>,
     index: Vec<usize>,
     e: Vec<f64>,
-    affine: Option<(Reduced, Vec<Reduced>)>,
+    /// The blocks at factor 1, their derivatives, and those's entries that
+    /// are not zero.
+    affine: Option<(Reduced, Vec<Reduced>, Vec<Sparse>)>,
 }
 
 /// Agreement of the two points' blocks, relative to each block's largest
@@ -299,28 +198,22 @@ impl Plan {
         let ones = vec![1.0; model.parameters.len()];
         let sys = assembled(model, &ones)?;
         let (e, _) = excitation_vector(&sys, excitation)?;
-        let (p0, d0) = parts_at(model, &index, &ones)?;
+        let (r0, d0) = reduced_at(model, &index, &ones, &e)?;
         let mut at = ones.clone();
         for (k, &i) in index.iter().enumerate() {
             at[i] = 1.2 + 0.4 * (k as f64 + 1.0) / (index.len() as f64 + 1.0);
         }
-        let affine = match parts_at(model, &index, &at) {
-            Ok((p2, d2)) => {
-                let mut predicted = p0.clone();
+        let affine = match reduced_at(model, &index, &at, &e) {
+            Ok((r2, d2)) => {
+                let mut predicted = r0.clone();
                 for (k, &i) in index.iter().enumerate() {
                     predicted.axpy(at[i] - 1.0, &d0[k]);
                 }
-                let same = |a: &Parts, b: &Parts| {
-                    let (x, y) = (a.entries(), b.entries());
-                    let scale = y
+                predicted.agrees(&r2, AFFINE_TOLERANCE)
+                    && d0
                         .iter()
-                        .fold(0.0f64, |m, v| m.max(v.abs()))
-                        .max(f64::MIN_POSITIVE);
-                    x.iter()
-                        .zip(&y)
-                        .all(|(u, v)| (u - v).abs() <= AFFINE_TOLERANCE * scale)
-                };
-                same(&predicted, &p2) && d0.iter().zip(&d2).all(|(a, b)| same(a, b))
+                        .zip(&d2)
+                        .all(|(a, b)| a.agrees(b, AFFINE_TOLERANCE))
             }
             Err(_) => false,
         };
@@ -328,9 +221,8 @@ impl Plan {
             names: parameters.iter().map(|p| p.to_string()).collect(),
             index,
             affine: affine.then(|| {
-                let r0 = Reduced::of(&p0, &e);
-                let rs = d0.iter().map(|d| Reduced::of(d, &e)).collect();
-                (r0, rs)
+                let sparse = d0.iter().map(Sparse::of).collect();
+                (r0, d0, sparse)
             }),
             e,
         })
@@ -342,7 +234,8 @@ impl Plan {
     }
 
     /// The response and its derivatives at `factors` (one a parameter of
-    /// the plan), at `frequencies_hz`.
+    /// the plan), at `frequencies_hz`: [`Plan::response`], then
+    /// [`Response::sensitivity`].
     ///
     /// # Errors
     /// [`SensitivityError::Factors`]; as [`sensitivity_at`] otherwise.
@@ -352,48 +245,128 @@ impl Plan {
         factors: &[f64],
         frequencies_hz: &[f64],
     ) -> Result<Sensitivity, SensitivityError> {
+        self.response(model, factors, frequencies_hz)?.sensitivity()
+    }
+
+    /// The response at `factors` (one a parameter of the plan), at
+    /// `frequencies_hz`, with what its derivatives need kept: a fit's
+    /// trial point needs the response, and the derivatives only if the
+    /// step is taken.
+    ///
+    /// # Errors
+    /// [`SensitivityError::Factors`]; as [`sensitivity_at`] otherwise.
+    ///
+    /// # Example
+    /// ```
+    /// use bodyvib_core::fit::sensitivity::Plan;
+    /// use bodyvib_core::frf::Excitation;
+    /// let m = bodyvib_core::presets::load("seated7")?;
+    /// let plan = Plan::new(&m, &["k1z"], &Excitation::All)?;
+    /// let r = plan.response(&m, &[1.3], &[2.0, 4.0])?;
+    /// let s = r.sensitivity()?;
+    /// assert_eq!(r.force(), &s.force[..]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn response(
+        &self,
+        model: &Model,
+        factors: &[f64],
+        frequencies_hz: &[f64],
+    ) -> Result<Response<'_>, SensitivityError> {
         check_list(frequencies_hz)?;
         if factors.len() != self.index.len() || !factors.iter().all(|f| f.is_finite() && *f > 0.0) {
             return Err(SensitivityError::Factors);
         }
-        let names: Vec<&str> = self.names.iter().map(String::as_str).collect();
         match &self.affine {
-            Some((r0, rs)) => {
+            Some((r0, rs, sparse)) => {
                 let mut base = r0.clone();
                 for (k, x) in factors.iter().enumerate() {
                     base.axpy(x - 1.0, &rs[k]);
                 }
-                respond_reduced(&names, &base, rs, frequencies_hz)
+                Response::of(&base, Cow::Borrowed(sparse), &self.names, frequencies_hz)
             }
             None => {
                 let mut at = vec![1.0; model.parameters.len()];
                 for (&i, &f) in self.index.iter().zip(factors) {
                     at[i] = f;
                 }
-                let (base, derivatives) = parts_at(model, &self.index, &at)?;
-                respond(&names, &base, &derivatives, &self.e, frequencies_hz)
+                let (base, derivatives) = reduced_at(model, &self.index, &at, &self.e)?;
+                let sparse = derivatives.iter().map(Sparse::of).collect();
+                Response::of(&base, Cow::Owned(sparse), &self.names, frequencies_hz)
             }
         }
     }
 }
 
-/// The blocks at parameter factors `at` (one per model parameter) and their
-/// derivatives with respect to the factors of parameters `index`.
-fn parts_at(
+/// The response at one point of a [`Plan`], with the factorisations its
+/// derivatives reuse.
+pub struct Response<'p> {
+    point: Point,
+    derivatives: Cow<'p, [Sparse]>,
+    names: &'p [String],
+}
+
+impl<'p> Response<'p> {
+    fn of(
+        base: &Reduced,
+        derivatives: Cow<'p, [Sparse]>,
+        names: &'p [String],
+        frequencies_hz: &[f64],
+    ) -> Result<Response<'p>, SensitivityError> {
+        Ok(Response {
+            point: Point::of(base, frequencies_hz)?,
+            derivatives,
+            names,
+        })
+    }
+
+    /// Force of the inputs on the body per unit input displacement (N/m)
+    /// at each frequency.
+    pub fn force(&self) -> &[c64] {
+        &self.point.force
+    }
+
+    /// Output o's displacement ratio at each frequency, `outputs()[o][k]`.
+    pub fn outputs(&self) -> &[Vec<c64>] {
+        &self.point.outputs
+    }
+
+    /// The response and its derivatives.
+    ///
+    /// # Errors
+    /// [`SensitivityError::Analysis`] when an adjoint solve overflows.
+    pub fn sensitivity(&self) -> Result<Sensitivity, SensitivityError> {
+        let (d_force, d_outputs) = self.point.derivatives(&self.derivatives)?;
+        Ok(Sensitivity {
+            parameters: self.names.to_vec(),
+            frequency_hz: self.point.frequency_hz().to_vec(),
+            force: self.point.force.clone(),
+            d_force,
+            outputs: self.point.outputs.clone(),
+            d_outputs,
+        })
+    }
+}
+
+/// The blocks at parameter factors `at` (one per model parameter) with the
+/// inputs' motion `e` applied, and their derivatives with respect to the
+/// factors of parameters `index`.
+fn reduced_at(
     model: &Model,
     index: &[usize],
     at: &[f64],
-) -> Result<(Parts, Vec<Parts>), SensitivityError> {
-    let base = Parts::of(&assembled(model, at)?);
+    e: &[f64],
+) -> Result<(Reduced, Vec<Reduced>), SensitivityError> {
+    let base = Reduced::of(&assembled(model, at)?, e);
     let mut derivatives = Vec::with_capacity(index.len());
     for &i in index {
         let mut moved = at.to_vec();
         let h = STEP * at[i];
         moved[i] = at[i] + h;
-        let up = Parts::of(&assembled(model, &moved)?);
+        let up = Reduced::of(&assembled(model, &moved)?, e);
         moved[i] = at[i] - h;
-        let down = Parts::of(&assembled(model, &moved)?);
-        derivatives.push(Parts::difference(&up, &down, 2.0 * h));
+        let down = Reduced::of(&assembled(model, &moved)?, e);
+        derivatives.push(Reduced::difference(&up, &down, 2.0 * h));
     }
     Ok((base, derivatives))
 }
