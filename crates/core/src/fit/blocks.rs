@@ -130,30 +130,27 @@ impl Reduced {
         self.k[i * n + j] -= v;
     }
 
-    /// D(s) = K + sC + s²M into `out`, column-major.
-    pub(super) fn d(&self, s: c64, out: &mut [c64]) {
-        let s2 = s * s;
-        for (k, v) in out.iter_mut().enumerate() {
-            *v = c64::new(self.k[k], 0.0) + s * self.c[k] + s2 * self.m[k];
-        }
+    /// D(jω) = K − ω²M + jωC, column-major, appended to `out`.
+    pub(super) fn d(&self, w: f64, out: &mut Vec<c64>) {
+        let (k, c, m) = (&self.k, &self.c, &self.m);
+        out.extend((0..k.len()).map(|i| at(k[i], c[i], m[i], w)));
     }
 
-    /// b(s) = (Kqu + sCqu + s²Mqu) e into `out`.
-    pub(super) fn b(&self, s: c64, out: &mut [c64]) {
-        let s2 = s * s;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = c64::new(self.kq[i], 0.0) + s * self.cq[i] + s2 * self.mq[i];
-        }
+    /// b(jω) = (Kqu + jωCqu − ω²Mqu) e, appended to `out`.
+    pub(super) fn b(&self, w: f64, out: &mut Vec<c64>) {
+        let (k, c, m) = (&self.kq, &self.cq, &self.mq);
+        out.extend((0..k.len()).map(|i| at(k[i], c[i], m[i], w)));
     }
 
-    /// eᵀBuu(s)e.
-    pub(super) fn uu(&self, s: c64) -> c64 {
-        quadratic(&self.uu, s)
+    /// eᵀBuu(jω)e.
+    pub(super) fn uu(&self, w: f64) -> c64 {
+        at(self.uu[0], self.uu[1], self.uu[2], w)
     }
 }
 
-fn quadratic(x: &[f64; 3], s: c64) -> c64 {
-    c64::new(x[0], 0.0) + s * x[1] + s * s * x[2]
+/// k + jωc − ω²m.
+fn at(k: f64, c: f64, m: f64, w: f64) -> c64 {
+    c64::new(k - w * w * m, w * c)
 }
 
 /// The entries of a derivative's blocks that are not zero.
@@ -205,19 +202,18 @@ impl Sparse {
 
     /// rhs = ∂b + ∂D q on `rows` (the other entries of `rhs` are not
     /// touched, and are not to be read), and (∂b)ᵀq.
-    pub(super) fn rhs(&self, s: c64, q: &[c64], rhs: &mut [c64]) -> c64 {
-        let s2 = s * s;
+    pub(super) fn rhs(&self, w: f64, q: &[c64], rhs: &mut [c64]) -> c64 {
         for &i in &self.rows {
             rhs[i] = c64::new(0.0, 0.0);
         }
         let mut bq = c64::new(0.0, 0.0);
         for &(i, k, c, m) in &self.b {
-            let db = c64::new(k, 0.0) + s * c + s2 * m;
+            let db = at(k, c, m, w);
             rhs[i] += db;
             bq += db * q[i];
         }
         for &(i, j, k, c, m) in &self.d {
-            rhs[i] += (c64::new(k, 0.0) + s * c + s2 * m) * q[j];
+            rhs[i] += at(k, c, m, w) * q[j];
         }
         bq
     }
@@ -227,8 +223,8 @@ impl Sparse {
         self.gains[o].iter().map(|&(i, g)| q[i] * g).sum()
     }
 
-    /// eᵀ∂Buu(s)e.
-    pub(super) fn uu(&self, s: c64) -> c64 {
-        quadratic(&self.uu, s)
+    /// eᵀ∂Buu(jω)e.
+    pub(super) fn uu(&self, w: f64) -> c64 {
+        at(self.uu[0], self.uu[1], self.uu[2], w)
     }
 }

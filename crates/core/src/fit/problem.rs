@@ -127,6 +127,8 @@ pub struct Problem<'a> {
     free: &'a [Free],
     all: Vec<f64>,
     output_index: Vec<Option<usize>>,
+    /// Each curve's measured values as complex numbers, where it has phases.
+    measured: Vec<Vec<c64>>,
     plan: Plan,
     points: usize,
 }
@@ -206,12 +208,21 @@ impl<'a> Problem<'a> {
             })
             .collect::<Result<_, _>>()?;
         let plan = Plan::new(model, &names, excitation)?;
+        let measured = (curves.iter())
+            .map(|c| match &c.phase_deg {
+                Some(phase) => (c.magnitude.iter().zip(phase))
+                    .map(|(m, p)| c64::from_polar(*m, p.to_radians()))
+                    .collect(),
+                None => Vec::new(),
+            })
+            .collect();
         Ok(Problem {
             model,
             curves,
             free,
             all,
             output_index,
+            measured,
             plan,
             points,
         })
@@ -289,14 +300,14 @@ struct Objective<'p, 'a> {
 }
 
 impl Objective<'_, '_> {
-    /// Calls `each(curve, k, i, output)` for every point k of every curve,
+    /// Calls `each(c, k, i, output)` for every point k of every curve c,
     /// i its frequency's place among all the frequencies, `output` the
     /// curve's (`None` for the apparent mass).
-    fn points(&self, mut each: impl FnMut(&Curve, usize, usize, Option<usize>)) {
+    fn points(&self, mut each: impl FnMut(usize, usize, usize, Option<usize>)) {
         let p = self.problem;
-        for (curve, out) in p.curves.iter().zip(&p.output_index) {
+        for (c, (curve, out)) in p.curves.iter().zip(&p.output_index).enumerate() {
             for (k, f) in curve.frequency_hz.iter().enumerate() {
-                each(curve, k, p.all.partition_point(|x| x < f), *out);
+                each(c, k, p.all.partition_point(|x| x < f), *out);
             }
         }
     }
@@ -315,18 +326,18 @@ impl LeastSquares for Objective<'_, '_> {
         let x: Vec<f64> = u.iter().map(|v| v.exp()).collect();
         let response = p.plan.response(p.model, &x, &p.all)?;
         let mut r = Vec::with_capacity(p.points);
-        self.points(|curve, k, i, out| {
+        self.points(|c, k, i, out| {
             let h = match out {
                 None => per_acceleration(response.force()[i], p.all[i]),
                 Some(o) => response.outputs()[o][i],
             };
+            let curve = &p.curves[c];
             let (w, m) = (curve.weight[k], curve.magnitude[k]);
-            match &curve.phase_deg {
-                Some(phase) => {
-                    let z = (h - c64::from_polar(m, phase[k].to_radians())) / m * w;
-                    r.extend([z.re, z.im]);
-                }
-                None => r.push((h.norm() / m).ln() * w),
+            if curve.phase_deg.is_some() {
+                let z = (h - p.measured[c][k]) * (w / m);
+                r.extend([z.re, z.im]);
+            } else {
+                r.push((h.norm() / m).ln() * w);
             }
         });
         self.at = Some((x, response));
@@ -340,10 +351,11 @@ impl LeastSquares for Objective<'_, '_> {
         };
         let s = response.sensitivity()?;
         let np = x.len();
-        // The rows one after another; the derivatives in u, ∂H/∂uᵢ = xᵢ ∂H/∂xᵢ.
-        let mut rows: Vec<f64> = Vec::with_capacity(p.points * np);
+        let mut j = Mat::<f64>::zeros(p.points, np);
+        let mut row = 0;
+        // The derivatives in u, ∂H/∂uᵢ = xᵢ ∂H/∂xᵢ.
         let mut dh: Vec<c64> = Vec::with_capacity(np);
-        self.points(|curve, k, i, out| {
+        self.points(|c, k, i, out| {
             dh.clear();
             let h = match out {
                 None => {
@@ -356,18 +368,22 @@ impl LeastSquares for Objective<'_, '_> {
                     s.outputs[o][i]
                 }
             };
+            let curve = &p.curves[c];
             let (w, m) = (curve.weight[k], curve.magnitude[k]);
             if curve.phase_deg.is_some() {
-                rows.extend(dh.iter().map(|d| d.re / m * w));
-                rows.extend(dh.iter().map(|d| d.im / m * w));
+                for (q, d) in dh.iter().enumerate() {
+                    (j[(row, q)], j[(row + 1, q)]) = (d.re * (w / m), d.im * (w / m));
+                }
+                row += 2;
             } else {
-                let h2 = h.norm_sqr();
-                rows.extend(dh.iter().map(|d| (h.conj() * d).re / h2 * w));
+                let scale = w / h.norm_sqr();
+                for (q, d) in dh.iter().enumerate() {
+                    j[(row, q)] = (h.conj() * d).re * scale;
+                }
+                row += 1;
             }
         });
-        Ok(Mat::from_fn(rows.len() / np.max(1), np, |a, b| {
-            rows[a * np + b]
-        }))
+        Ok(j)
     }
 }
 

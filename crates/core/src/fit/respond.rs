@@ -17,7 +17,8 @@ use crate::error::AnalysisError;
 pub(super) struct Point {
     n: usize,
     frequency_hz: Vec<f64>,
-    s: Vec<c64>,
+    /// ω = 2πf (rad/s).
+    w: Vec<f64>,
     factors: Vec<c64>,
     pivots: Vec<usize>,
     b: Vec<c64>,
@@ -44,33 +45,32 @@ impl Point {
     /// [`AnalysisError::Singular`] at a frequency where D(s) is.
     pub(super) fn of(r0: &Reduced, frequencies_hz: &[f64]) -> Result<Point, AnalysisError> {
         let (n, points, outs) = (r0.n, frequencies_hz.len(), r0.gains.len());
-        let zero = c64::new(0.0, 0.0);
         let mut p = Point {
             n,
             frequency_hz: frequencies_hz.to_vec(),
-            s: (frequencies_hz.iter())
-                .map(|f| c64::new(0.0, 2.0 * std::f64::consts::PI * f))
+            w: (frequencies_hz.iter())
+                .map(|f| 2.0 * std::f64::consts::PI * f)
                 .collect(),
-            factors: vec![zero; points * n * n],
+            factors: Vec::with_capacity(points * n * n),
             pivots: vec![0; points * n],
-            b: vec![zero; points * n],
-            q: vec![zero; points * n],
+            b: Vec::with_capacity(points * n),
+            q: Vec::with_capacity(points * n),
             gains: r0.gains.clone(),
             symmetric: r0.symmetric(),
             force: Vec::with_capacity(points),
-            outputs: vec![Vec::with_capacity(points); outs],
+            outputs: (0..outs).map(|_| Vec::with_capacity(points)).collect(),
         };
-        let chunks = (p.factors.chunks_exact_mut(n * n))
-            .zip(p.pivots.chunks_exact_mut(n))
-            .zip(p.b.chunks_exact_mut(n).zip(p.q.chunks_exact_mut(n)));
-        for (((lu, pivots), (b, q)), (&s, &f)) in chunks.zip(p.s.iter().zip(frequencies_hz)) {
-            r0.d(s, lu);
-            r0.b(s, b);
-            q.iter_mut().zip(&*b).for_each(|(q, b)| *q = -b);
+        for (k, (&w, &f)) in p.w.iter().zip(frequencies_hz).enumerate() {
+            r0.d(w, &mut p.factors);
+            r0.b(w, &mut p.b);
+            let b = &p.b[k * n..];
+            p.q.extend(b.iter().map(|b| -b));
+            let (lu, q) = (&mut p.factors[k * n * n..], &mut p.q[k * n..]);
+            let pivots = &mut p.pivots[k * n..(k + 1) * n];
             let singular = |_| AnalysisError::Singular(f);
             bodyvib_linalg::lu_in_place(lu, n, pivots).map_err(singular)?;
             bodyvib_linalg::lu_solve_in_place(lu, n, pivots, q).map_err(singular)?;
-            p.force.push(r0.uu(s) + dot(b, q));
+            p.force.push(r0.uu(w) + dot(b, q));
             for (o, out) in p.outputs.iter_mut().enumerate() {
                 let y: c64 = r0.gains[o].iter().zip(&*q).map(|(g, q)| q * g).sum();
                 out.push(y + r0.input[o]);
@@ -89,7 +89,7 @@ impl Point {
     /// # Errors
     /// [`AnalysisError::Singular`] where the adjoint solve overflows.
     pub(super) fn derivatives(&self, rs: &[Sparse]) -> Result<Derivatives, AnalysisError> {
-        let (n, points, outs) = (self.n, self.s.len(), self.gains.len());
+        let (n, points, outs) = (self.n, self.w.len(), self.gains.len());
         let zero = c64::new(0.0, 0.0);
         // By frequency, then parameter (then output): written in order.
         let mut d_force = vec![zero; points * rs.len()];
@@ -99,7 +99,7 @@ impl Point {
         let mut lambda = vec![zero; n * (first + outs)];
         let mut rhs = vec![zero; n];
         for k in 0..points {
-            let (s, lu) = (self.s[k], &self.factors[k * n * n..(k + 1) * n * n]);
+            let (w, lu) = (self.w[k], &self.factors[k * n * n..(k + 1) * n * n]);
             let (b, q) = (&self.b[k * n..(k + 1) * n], &self.q[k * n..(k + 1) * n]);
             let pivots = &self.pivots[k * n..(k + 1) * n];
             if first == 1 {
@@ -118,9 +118,9 @@ impl Point {
             let sign = if first == 1 { -1.0 } else { 1.0 };
             for (i, r) in rs.iter().enumerate() {
                 // rhs = ∂b + ∂D Q, and ∂Q = −D⁻¹ rhs.
-                let bq = r.rhs(s, q, &mut rhs);
+                let bq = r.rhs(w, q, &mut rhs);
                 let on_rows = |l: &[c64]| -> c64 { r.rows.iter().map(|&j| l[j] * rhs[j]).sum() };
-                d_force[k * rs.len() + i] = r.uu(s) + bq + on_rows(force_lambda) * sign;
+                d_force[k * rs.len() + i] = r.uu(w) + bq + on_rows(force_lambda) * sign;
                 for o in 0..outs {
                     let l = &lambda[n * (first + o)..n * (first + o + 1)];
                     d_outputs[(k * rs.len() + i) * outs + o] =
@@ -182,11 +182,7 @@ mod tests {
             for (o, d) in d_outputs[0].iter().enumerate() {
                 let fd = (up.outputs[o][k] - down.outputs[o][k]) / (2.0 * h);
                 let tol = 1e-6 * (fd.norm() + p.outputs[o][k].norm());
-                assert!(
-                    (d[k] - fd).norm() < tol,
-                    "output {o} at {} Hz",
-                    f[k]
-                );
+                assert!((d[k] - fd).norm() < tol, "output {o} at {} Hz", f[k]);
             }
         }
     }
