@@ -228,7 +228,7 @@ fn fit(c: &mut Criterion) {
     });
     let r = plan.response(&model, &x, &f).unwrap();
     g.bench_function("derivatives (the Jacobian's part)", |b| {
-        b.iter(|| black_box(&r).sensitivity().unwrap())
+        b.iter(|| black_box(&r).sensitivity())
     });
     g.finish();
 }

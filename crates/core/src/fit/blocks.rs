@@ -130,6 +130,16 @@ impl Reduced {
         self.k[i * n + j] -= v;
     }
 
+    /// K, C and M, column-major.
+    pub(super) fn kcm(&self) -> [&[f64]; 3] {
+        [&self.k, &self.c, &self.m]
+    }
+
+    /// Kqu e, Cqu e, Mqu e: b(s)'s coefficients.
+    pub(super) fn b_coefficients(&self) -> [&[f64]; 3] {
+        [&self.kq, &self.cq, &self.mq]
+    }
+
     /// D(jω) = K − ω²M + jωC, column-major, appended to `out`.
     pub(super) fn d(&self, w: f64, out: &mut Vec<c64>) {
         let (k, c, m) = (&self.k, &self.c, &self.m);

@@ -349,7 +349,7 @@ impl LeastSquares for Objective<'_, '_> {
         let Some((x, response)) = &self.at else {
             return Ok(Mat::zeros(0, p.free.len()));
         };
-        let s = response.sensitivity()?;
+        let s = response.sensitivity();
         let np = x.len();
         let mut j = Mat::<f64>::zeros(p.points, np);
         let mut row = 0;

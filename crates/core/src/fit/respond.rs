@@ -1,30 +1,31 @@
-//! The frequency loop of the sensitivities, in two halves.
+//! The frequency loop of the sensitivities.
 //!
-//! [`Point::of`] factorises D(s) at each frequency and solves for Q: the
-//! response, all a fit's residuals need at a trial point. The factors are
-//! kept, and [`Point::derivatives`] solves with them for the adjoint
-//! vectors Λ = D⁻ᵀ[b, c₁ …], so that each parameter costs a sparse product
-//! ∂b + ∂D Q and a few dot products (bᵀ∂Q = −Λ_bᵀ(∂b + ∂D Q)), not a solve.
-//! K, C and M from energies are symmetric, D = Dᵀ, and Λ_b = D⁻¹b = −Q
-//! needs no solve at all.
+//! [`Point::of`] solves, at each frequency, for Q = −D⁻¹b and for the
+//! adjoint vectors Λ = D⁻ᵀ[b, c₁ …], so that each parameter's derivative
+//! costs a sparse product ∂b + ∂D Q and a few dot products
+//! (bᵀ∂Q = −Λ_bᵀ(∂b + ∂D Q)), not a solve ([`Point::derivatives`]). K, C
+//! and M from energies are symmetric, D = Dᵀ, and all the solves come from
+//! one unpivoted L Δ Lᵀ a frequency, a vector register's worth of
+//! frequencies at a time ([`crate::frf::solves`]); a frequency where that
+//! factorisation is not to be trusted, and every frequency of a D ≠ Dᵀ, is
+//! solved by a pivoted LU, Dᵀ from the same factors.
 
 use faer::c64;
 
 use super::blocks::{Reduced, Sparse};
 use crate::error::AnalysisError;
+use crate::frf::solves::{Symmetric, solve};
 
-/// The factors of D(s), Q and the response at each frequency.
+/// The response at each frequency and what its derivatives need.
 pub(super) struct Point {
     n: usize,
     frequency_hz: Vec<f64>,
     /// ω = 2πf (rad/s).
     w: Vec<f64>,
-    factors: Vec<c64>,
-    pivots: Vec<usize>,
-    b: Vec<c64>,
+    /// Q at each frequency (n entries each).
     q: Vec<c64>,
-    gains: Vec<Vec<f64>>,
-    symmetric: bool,
+    /// Λ_b, Λ_c₁ … at each frequency (n entries each).
+    adjoint: Vec<c64>,
     /// Force of the inputs on the body per unit input displacement (N/m).
     pub(super) force: Vec<c64>,
     /// `outputs[o][k]`: output o at frequency k.
@@ -45,37 +46,71 @@ impl Point {
     /// [`AnalysisError::Singular`] at a frequency where D(s) is.
     pub(super) fn of(r0: &Reduced, frequencies_hz: &[f64]) -> Result<Point, AnalysisError> {
         let (n, points, outs) = (r0.n, frequencies_hz.len(), r0.gains.len());
+        let r = 1 + outs;
+        let zero = c64::new(0.0, 0.0);
+        let w: Vec<f64> = (frequencies_hz.iter())
+            .map(|f| 2.0 * std::f64::consts::PI * f)
+            .collect();
+        let mut adjoint = vec![zero; points * r * n];
+        let mut bad = vec![true; points];
+        if r0.symmetric() {
+            let zeros = vec![0.0; n];
+            let rhs: Vec<[&[f64]; 3]> = std::iter::once(r0.b_coefficients())
+                .chain(r0.gains.iter().map(|g| [&g[..], &zeros, &zeros]))
+                .collect();
+            let sys = Symmetric {
+                n,
+                kcm: r0.kcm(),
+                rhs: &rhs,
+            };
+            solve(&sys, &w, &mut adjoint, &mut bad);
+        }
+        let mut q = Vec::with_capacity(points * n);
+        let (mut lu, mut pivots, mut b) = (Vec::new(), vec![0; n], Vec::with_capacity(n));
         let mut p = Point {
             n,
             frequency_hz: frequencies_hz.to_vec(),
-            w: (frequencies_hz.iter())
-                .map(|f| 2.0 * std::f64::consts::PI * f)
-                .collect(),
-            factors: Vec::with_capacity(points * n * n),
-            pivots: vec![0; points * n],
-            b: Vec::with_capacity(points * n),
-            q: Vec::with_capacity(points * n),
-            gains: r0.gains.clone(),
-            symmetric: r0.symmetric(),
+            w,
+            q: Vec::new(),
+            adjoint,
             force: Vec::with_capacity(points),
             outputs: (0..outs).map(|_| Vec::with_capacity(points)).collect(),
         };
         for (k, (&w, &f)) in p.w.iter().zip(frequencies_hz).enumerate() {
-            r0.d(w, &mut p.factors);
-            r0.b(w, &mut p.b);
-            let b = &p.b[k * n..];
-            p.q.extend(b.iter().map(|b| -b));
-            let (lu, q) = (&mut p.factors[k * n * n..], &mut p.q[k * n..]);
-            let pivots = &mut p.pivots[k * n..(k + 1) * n];
-            let singular = |_| AnalysisError::Singular(f);
-            bodyvib_linalg::lu_in_place(lu, n, pivots).map_err(singular)?;
-            bodyvib_linalg::lu_solve_in_place(lu, n, pivots, q).map_err(singular)?;
-            p.force.push(r0.uu(w) + dot(b, q));
+            b.clear();
+            r0.b(w, &mut b);
+            let adjoint = &mut p.adjoint[k * r * n..(k + 1) * r * n];
+            if bad[k] {
+                // Q = −D⁻¹b and Λ = D⁻ᵀ[b, c₁ …] from a pivoted LU.
+                lu.clear();
+                r0.d(w, &mut lu);
+                let singular = |_| AnalysisError::Singular(f);
+                bodyvib_linalg::lu_in_place(&mut lu, n, &mut pivots).map_err(singular)?;
+                adjoint[..n].copy_from_slice(&b);
+                for (o, g) in r0.gains.iter().enumerate() {
+                    let col = &mut adjoint[n * (1 + o)..n * (2 + o)];
+                    col.iter_mut()
+                        .zip(g)
+                        .for_each(|(l, g)| *l = c64::new(*g, 0.0));
+                }
+                let start = q.len();
+                q.extend(b.iter().map(|b| -b));
+                bodyvib_linalg::lu_solve_in_place(&lu, n, &pivots, &mut q[start..])
+                    .map_err(singular)?;
+                bodyvib_linalg::lu_solve_transposed_in_place(&lu, n, &pivots, adjoint)
+                    .map_err(singular)?;
+            } else {
+                // D = Dᵀ: Λ_b = D⁻¹b = −Q.
+                q.extend(adjoint[..n].iter().map(|x| -x));
+            }
+            let qk = &q[k * n..];
+            p.force.push(r0.uu(w) + dot(&b, qk));
             for (o, out) in p.outputs.iter_mut().enumerate() {
-                let y: c64 = r0.gains[o].iter().zip(&*q).map(|(g, q)| q * g).sum();
+                let y: c64 = r0.gains[o].iter().zip(qk).map(|(g, q)| q * g).sum();
                 out.push(y + r0.input[o]);
             }
         }
+        p.q = q;
         Ok(p)
     }
 
@@ -85,46 +120,26 @@ impl Point {
 
     /// The derivatives of the response with respect to the factors whose
     /// blocks' derivatives are `rs`.
-    ///
-    /// # Errors
-    /// [`AnalysisError::Singular`] where the adjoint solve overflows.
-    pub(super) fn derivatives(&self, rs: &[Sparse]) -> Result<Derivatives, AnalysisError> {
-        let (n, points, outs) = (self.n, self.w.len(), self.gains.len());
+    pub(super) fn derivatives(&self, rs: &[Sparse]) -> Derivatives {
+        let (n, points, outs) = (self.n, self.w.len(), self.outputs.len());
+        let r = 1 + outs;
         let zero = c64::new(0.0, 0.0);
         // By frequency, then parameter (then output): written in order.
         let mut d_force = vec![zero; points * rs.len()];
         let mut d_outputs = vec![zero; points * rs.len() * outs];
-        // The adjoint columns: [b,] c₁ … c_outs, b only when D ≠ Dᵀ.
-        let first = usize::from(!self.symmetric);
-        let mut lambda = vec![zero; n * (first + outs)];
         let mut rhs = vec![zero; n];
         for k in 0..points {
-            let (w, lu) = (self.w[k], &self.factors[k * n * n..(k + 1) * n * n]);
-            let (b, q) = (&self.b[k * n..(k + 1) * n], &self.q[k * n..(k + 1) * n]);
-            let pivots = &self.pivots[k * n..(k + 1) * n];
-            if first == 1 {
-                lambda[..n].copy_from_slice(b);
-            }
-            for (o, g) in self.gains.iter().enumerate() {
-                let col = &mut lambda[n * (first + o)..n * (first + o + 1)];
-                col.iter_mut()
-                    .zip(g)
-                    .for_each(|(l, g)| *l = c64::new(*g, 0.0));
-            }
-            bodyvib_linalg::lu_solve_transposed_in_place(lu, n, pivots, &mut lambda)
-                .map_err(|_| AnalysisError::Singular(self.frequency_hz[k]))?;
-            let force_lambda: &[c64] = if first == 1 { &lambda[..n] } else { q };
-            // Λ_b = −Q when D = Dᵀ, so −Λ_bᵀ rhs is +Qᵀ rhs.
-            let sign = if first == 1 { -1.0 } else { 1.0 };
-            for (i, r) in rs.iter().enumerate() {
+            let (w, q) = (self.w[k], &self.q[k * n..(k + 1) * n]);
+            let lambda = &self.adjoint[k * r * n..(k + 1) * r * n];
+            for (i, d) in rs.iter().enumerate() {
                 // rhs = ∂b + ∂D Q, and ∂Q = −D⁻¹ rhs.
-                let bq = r.rhs(w, q, &mut rhs);
-                let on_rows = |l: &[c64]| -> c64 { r.rows.iter().map(|&j| l[j] * rhs[j]).sum() };
-                d_force[k * rs.len() + i] = r.uu(w) + bq + on_rows(force_lambda) * sign;
+                let bq = d.rhs(w, q, &mut rhs);
+                let on_rows = |l: &[c64]| -> c64 { d.rows.iter().map(|&j| l[j] * rhs[j]).sum() };
+                d_force[k * rs.len() + i] = d.uu(w) + bq - on_rows(&lambda[..n]);
                 for o in 0..outs {
-                    let l = &lambda[n * (first + o)..n * (first + o + 1)];
+                    let l = &lambda[n * (1 + o)..n * (2 + o)];
                     d_outputs[(k * rs.len() + i) * outs + o] =
-                        r.gain(o, q) - on_rows(l) + r.input[o];
+                        d.gain(o, q) - on_rows(l) + d.input[o];
                 }
             }
         }
@@ -141,7 +156,7 @@ impl Point {
                     .collect()
             })
             .collect();
-        Ok((d_force, d_outputs))
+        (d_force, d_outputs)
     }
 }
 
@@ -167,7 +182,7 @@ mod tests {
     fn check(r0: &Reduced, d: &Reduced) {
         let f = [0.7, 2.0, 4.5, 9.0, 17.0];
         let p = Point::of(r0, &f).unwrap();
-        let (d_force, d_outputs) = p.derivatives(&[Sparse::of(d)]).unwrap();
+        let (d_force, d_outputs) = p.derivatives(&[Sparse::of(d)]);
         let h = 1e-6;
         let moved = |a: f64| {
             let mut r = r0.clone();

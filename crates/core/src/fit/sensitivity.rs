@@ -132,7 +132,7 @@ pub fn sensitivity_at(
     let (base, derivatives) = reduced_at(model, &index, &at, &e)?;
     let sparse: Vec<Sparse> = derivatives.iter().map(Sparse::of).collect();
     let names: Vec<String> = parameters.iter().map(|p| p.to_string()).collect();
-    Response::of(&base, Cow::Owned(sparse), &names, frequencies_hz)?.sensitivity()
+    Ok(Response::of(&base, Cow::Owned(sparse), &names, frequencies_hz)?.sensitivity())
 }
 
 fn resolve(model: &Model, parameters: &[&str]) -> Result<Vec<usize>, SensitivityError> {
@@ -245,7 +245,7 @@ impl Plan {
         factors: &[f64],
         frequencies_hz: &[f64],
     ) -> Result<Sensitivity, SensitivityError> {
-        self.response(model, factors, frequencies_hz)?.sensitivity()
+        Ok(self.response(model, factors, frequencies_hz)?.sensitivity())
     }
 
     /// The response at `factors` (one a parameter of the plan), at
@@ -263,7 +263,7 @@ impl Plan {
     /// let m = bodyvib_core::presets::load("seated7")?;
     /// let plan = Plan::new(&m, &["k1z"], &Excitation::All)?;
     /// let r = plan.response(&m, &[1.3], &[2.0, 4.0])?;
-    /// let s = r.sensitivity()?;
+    /// let s = r.sensitivity();
     /// assert_eq!(r.force(), &s.force[..]);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -332,19 +332,16 @@ impl<'p> Response<'p> {
     }
 
     /// The response and its derivatives.
-    ///
-    /// # Errors
-    /// [`SensitivityError::Analysis`] when an adjoint solve overflows.
-    pub fn sensitivity(&self) -> Result<Sensitivity, SensitivityError> {
-        let (d_force, d_outputs) = self.point.derivatives(&self.derivatives)?;
-        Ok(Sensitivity {
+    pub fn sensitivity(&self) -> Sensitivity {
+        let (d_force, d_outputs) = self.point.derivatives(&self.derivatives);
+        Sensitivity {
             parameters: self.names.to_vec(),
             frequency_hz: self.point.frequency_hz().to_vec(),
             force: self.point.force.clone(),
             d_force,
             outputs: self.point.outputs.clone(),
             d_outputs,
-        })
+        }
     }
 }
 

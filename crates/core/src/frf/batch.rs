@@ -29,7 +29,7 @@ const MAX_N: usize = 32;
 
 /// Largest multiplier |l| accepted from the unpivoted factorisation (a
 /// pivoted LU has |l| ≤ 1; the error grows at most with the multipliers).
-const GROWTH: f64 = 1e3;
+pub(super) const GROWTH: f64 = 1e3;
 
 /// A linear system reduced for its force response, all matrices n×n row-major
 /// and symmetric, SI.
@@ -145,42 +145,42 @@ fn dispatch(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
 
 /// Lanes of complex numbers: (real parts, imaginary parts).
 #[derive(Clone, Copy)]
-struct Z<L>(L, L);
+pub(super) struct Z<L>(pub(super) L, pub(super) L);
 
 impl<L: Lanes> Z<L> {
     #[inline(always)]
-    fn zero(t: L::Token) -> Self {
+    pub(super) fn zero(t: L::Token) -> Self {
         Z(L::splat(t, 0.0), L::splat(t, 0.0))
     }
 
     /// self − x·y. The products are formed apart from the accumulator so
     /// that its chain is one subtraction a term.
     #[inline(always)]
-    fn sub_mul(self, x: Self, y: Self) -> Self {
+    pub(super) fn sub_mul(self, x: Self, y: Self) -> Self {
         let re = x.0.mul_add(y.0, x.1.mul(y.1).neg());
         let im = x.0.mul_add(y.1, x.1.mul(y.0));
         Z(self.0.sub(re), self.1.sub(im))
     }
 
     #[inline(always)]
-    fn mul(self, y: Self) -> Self {
+    pub(super) fn mul(self, y: Self) -> Self {
         Z::zero(self.0.token()).sub_mul(self, y).neg()
     }
 
     #[inline(always)]
-    fn neg(self) -> Self {
+    pub(super) fn neg(self) -> Self {
         Z(self.0.neg(), self.1.neg())
     }
 
     /// |self|².
     #[inline(always)]
-    fn norm2(self) -> L {
+    pub(super) fn norm2(self) -> L {
         self.0.mul_add(self.0, self.1.mul(self.1))
     }
 
     /// (a₀ − ω²a₂) + jω a₁: a quadratic in s = jω, with w2 = −ω².
     #[inline(always)]
-    fn quad(w: L, w2: L, a0: f64, a1: f64, a2: f64) -> Self {
+    pub(super) fn quad(w: L, w2: L, a0: f64, a1: f64, a2: f64) -> Self {
         let t = w.token();
         Z(
             w2.mul_add(L::splat(t, a2), L::splat(t, a0)),
@@ -234,29 +234,7 @@ fn groups<L: Lanes, const N: usize>(
         lanes[..omega.len()].copy_from_slice(omega);
         let w = L::load(t, lanes);
         let w2 = w.mul(w).neg();
-        let mut growth = L::splat(t, 0.0);
-        for j in 0..n {
-            for k in 0..j {
-                row[k] = u[j][k].mul(p[k]);
-            }
-            let mut pivot = d(j, j, w, w2);
-            for k in 0..j {
-                pivot = pivot.sub_mul(u[j][k], row[k]);
-            }
-            let inv2 = pivot.norm2().recip();
-            p[j] = Z(pivot.0.mul(inv2), pivot.1.neg().mul(inv2));
-            let mut column = L::splat(t, 0.0);
-            for i in j + 1..n {
-                let mut e = d(i, j, w, w2);
-                for k in 0..j {
-                    e = e.sub_mul(u[i][k], row[k]);
-                }
-                column = column.max(e.norm2());
-                u[i][j] = e;
-            }
-            // |L_ij|² = |U_ij|² / |Δ_j|².
-            growth = growth.max(column.mul(inv2));
-        }
+        let growth = factor::<L, N>(t, &d, n, w, w2, &mut u, &mut p, &mut row);
         // g(jω) = (g₀ − ω²g₂) + jωg₁; forward: y_i = −g_i − Σ_{k<i} U_ik (y_k/Δ_k),
         // with y_k/Δ_k kept in `row`.
         for i in 0..n {
@@ -293,6 +271,48 @@ fn groups<L: Lanes, const N: usize>(
             bad[l] = !(gr[l] <= GROWTH * GROWTH && fr[l].is_finite() && fi[l].is_finite());
         }
     }
+}
+
+/// The factorisation of [`groups`] for one group of frequencies, D = L Δ Lᵀ
+/// with U = L Δ in the strictly lower part of `u` and 1/Δ in `p`, `d(i, j,
+/// ω, −ω²)` giving D's entries: the largest |L_ij|² of each lane. `row` is
+/// scratch.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the kernel's registers, named
+pub(super) fn factor<L: Lanes, const N: usize>(
+    t: L::Token,
+    d: &impl Fn(usize, usize, L, L) -> Z<L>,
+    n: usize,
+    w: L,
+    w2: L,
+    u: &mut [[Z<L>; N]],
+    p: &mut [Z<L>; N],
+    row: &mut [Z<L>; N],
+) -> L {
+    let mut growth = L::splat(t, 0.0);
+    for j in 0..n {
+        for k in 0..j {
+            row[k] = u[j][k].mul(p[k]);
+        }
+        let mut pivot = d(j, j, w, w2);
+        for k in 0..j {
+            pivot = pivot.sub_mul(u[j][k], row[k]);
+        }
+        let inv2 = pivot.norm2().recip();
+        p[j] = Z(pivot.0.mul(inv2), pivot.1.neg().mul(inv2));
+        let mut column = L::splat(t, 0.0);
+        for i in j + 1..n {
+            let mut e = d(i, j, w, w2);
+            for k in 0..j {
+                e = e.sub_mul(u[i][k], row[k]);
+            }
+            column = column.max(e.norm2());
+            u[i][j] = e;
+        }
+        // |L_ij|² = |U_ij|² / |Δ_j|².
+        growth = growth.max(column.mul(inv2));
+    }
+    growth
 }
 
 /// One frequency by a partially pivoted LU (the fallback).

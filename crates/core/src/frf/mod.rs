@@ -13,6 +13,7 @@ mod grid;
 mod lanes;
 pub mod peaks;
 pub(crate) mod plan;
+pub mod solves;
 mod wire;
 
 pub use grid::{
