@@ -13,7 +13,9 @@ faer's LU solves do not report a singular matrix (they return infinities
 or NaNs), and at a few tens of rows spend most of their time allocating,
 so [`solve`] and [`inverse`] are a written-out LU with partial pivoting
 that returns a [`LinalgError`] instead: the matrices come from user model
-files.
+files. [`lu_in_place`] keeps the factors of the same elimination for
+solves with A ([`lu_solve_in_place`]) and with Aᵀ
+([`lu_solve_transposed_in_place`]) later.
 
 faer's self-adjoint eigen-solver is made for large matrices; at the 6×6 of
 a population sweep's blocks its set-up dominates, so

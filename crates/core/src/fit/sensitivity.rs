@@ -298,8 +298,8 @@ impl Plan {
     }
 }
 
-/// The response at one point of a [`Plan`], with the factorisations its
-/// derivatives reuse.
+/// The response at one point of a [`Plan`], with the coordinates and
+/// adjoint vectors its derivatives are made from.
 pub struct Response<'p> {
     point: Point,
     derivatives: Cow<'p, [Sparse]>,
