@@ -4,7 +4,7 @@
 //! frequency (the coordinates and the adjoint vectors of the outputs) from
 //! one factorisation.
 //!
-//! A lane whose multipliers exceed [`GROWTH`] in magnitude, or whose
+//! A lane whose multipliers exceed 10³ in magnitude, or whose
 //! solution is not finite, is flagged for the caller to solve again with a
 //! pivoted LU; nothing here falls back by itself.
 
