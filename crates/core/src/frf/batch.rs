@@ -20,7 +20,7 @@
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 
-use super::lanes::{Lanes, Plain};
+use super::lanes::{Kernel, Lanes, widest};
 use crate::error::AnalysisError;
 
 /// Largest model solved in groups; larger ones are solved point by point
@@ -74,7 +74,12 @@ pub fn forces(
     }
     let mut bad = vec![true; omega_rad_s.len()];
     if n <= MAX_N {
-        dispatch(sys, omega_rad_s, out, &mut bad);
+        widest(&mut Forces {
+            sys,
+            w: omega_rad_s,
+            f: out,
+            bad: &mut bad,
+        });
     }
     for ((o, &w), _) in out
         .iter_mut()
@@ -104,43 +109,19 @@ fn sized<L: Lanes>(t: L::Token, sys: &ForceSystem, w: &[f64], f: &mut [c64], bad
     by_size!(1 2 3 4 5 6 7 8 9 10 11 12)
 }
 
-/// Runs [`groups`] with the widest vectors the processor has.
-fn dispatch(sys: &ForceSystem, w: &[f64], f: &mut [c64], bad: &mut [bool]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use super::lanes::{Avx2, Avx512};
-        #[target_feature(enable = "avx512f,fma")]
-        fn avx512(
-            t: bodyvib_simd::Avx512F,
-            sys: &ForceSystem,
-            w: &[f64],
-            f: &mut [c64],
-            bad: &mut [bool],
-        ) {
-            sized::<Avx512>(t, sys, w, f, bad)
-        }
-        #[target_feature(enable = "avx2,fma")]
-        fn avx2(
-            t: bodyvib_simd::Avx2Fma,
-            sys: &ForceSystem,
-            w: &[f64],
-            f: &mut [c64],
-            bad: &mut [bool],
-        ) {
-            sized::<Avx2>(t, sys, w, f, bad)
-        }
-        if let Some(t) = bodyvib_simd::Avx512F::detect() {
-            // SAFETY: `t` proves AVX-512F and FMA, all `avx512` enables.
-            unsafe { avx512(t, sys, w, f, bad) };
-            return;
-        }
-        if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
-            // SAFETY: `t` proves AVX2 and FMA, all `avx2` enables.
-            unsafe { avx2(t, sys, w, f, bad) };
-            return;
-        }
+/// The force solve as a [`Kernel`] for [`widest`].
+struct Forces<'s, 'a> {
+    sys: &'s ForceSystem<'a>,
+    w: &'s [f64],
+    f: &'s mut [c64],
+    bad: &'s mut [bool],
+}
+
+impl Kernel for Forces<'_, '_> {
+    #[inline(always)]
+    fn run<L: Lanes>(&mut self, t: L::Token) {
+        sized::<L>(t, self.sys, self.w, self.f, self.bad)
     }
-    sized::<Plain>((), sys, w, f, bad)
 }
 
 /// Lanes of complex numbers: (real parts, imaginary parts).
@@ -235,25 +216,12 @@ fn groups<L: Lanes, const N: usize>(
         let w = L::load(t, lanes);
         let w2 = w.mul(w).neg();
         let growth = factor::<L, N>(t, &d, n, w, w2, &mut u, &mut p, &mut row);
-        // g(jω) = (g₀ − ω²g₂) + jωg₁; forward: y_i = −g_i − Σ_{k<i} U_ik (y_k/Δ_k),
-        // with y_k/Δ_k kept in `row`.
+        // g(jω) = (g₀ − ω²g₂) + jωg₁; x = D⁻¹(−g).
         for i in 0..n {
             g[i] = Z::quad(w, w2, sys.g[0][i], sys.g[1][i], sys.g[2][i]);
-            let mut y = g[i].neg();
-            for k in 0..i {
-                y = y.sub_mul(u[i][k], row[k]);
-            }
-            x[i] = y;
-            row[i] = y.mul(p[i]);
+            x[i] = g[i].neg();
         }
-        // Back: x_k = (y_k − Σ_{i>k} U_ik x_i)/Δ_k.
-        for k in (0..n).rev() {
-            let mut y = x[k];
-            for i in k + 1..n {
-                y = y.sub_mul(u[i][k], x[i]);
-            }
-            x[k] = y.mul(p[k]);
-        }
+        substitute::<L, N>(n, &u, &p, &mut row, &mut x);
         // F = S(jω) + gᵀx.
         let [s0, s1, s2] = sys.s;
         let mut force = Z::quad(w, w2, s0, s1, s2);
@@ -315,6 +283,34 @@ pub(super) fn factor<L: Lanes, const N: usize>(
     growth
 }
 
+/// x ← D⁻¹x from [`factor`]'s U and 1/Δ: forward,
+/// y_i = x_i − Σ_{k<i} U_ik (y_k/Δ_k) with y_k/Δ_k kept in `row`, then back,
+/// x_k = (y_k − Σ_{i>k} U_ik x_i)/Δ_k.
+#[inline(always)]
+pub(super) fn substitute<L: Lanes, const N: usize>(
+    n: usize,
+    u: &[[Z<L>; N]],
+    p: &[Z<L>; N],
+    row: &mut [Z<L>; N],
+    x: &mut [Z<L>; N],
+) {
+    for i in 0..n {
+        let mut y = x[i];
+        for k in 0..i {
+            y = y.sub_mul(u[i][k], row[k]);
+        }
+        x[i] = y;
+        row[i] = y.mul(p[i]);
+    }
+    for k in (0..n).rev() {
+        let mut y = x[k];
+        for i in k + 1..n {
+            y = y.sub_mul(u[i][k], x[i]);
+        }
+        x[k] = y.mul(p[k]);
+    }
+}
+
 /// One frequency by a partially pivoted LU (the fallback).
 fn pivoted(sys: &ForceSystem, w: f64) -> Result<c64, AnalysisError> {
     let n = sys.n;
@@ -339,21 +335,22 @@ fn pivoted(sys: &ForceSystem, w: f64) -> Result<c64, AnalysisError> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
+    use super::super::lanes::Plain;
     use super::*;
 
     /// A chain of n masses on springs and dampers from a moving base, with
     /// g and S of every kind (g₀ ≠ 0 too).
-    struct Chain {
-        n: usize,
-        k: Vec<f64>,
-        c: Vec<f64>,
-        m: Vec<f64>,
-        g: [Vec<f64>; 3],
+    pub(crate) struct Chain {
+        pub(crate) n: usize,
+        pub(crate) k: Vec<f64>,
+        pub(crate) c: Vec<f64>,
+        pub(crate) m: Vec<f64>,
+        pub(crate) g: [Vec<f64>; 3],
     }
 
     impl Chain {
-        fn new(n: usize) -> Chain {
+        pub(crate) fn new(n: usize) -> Chain {
             let (mut k, mut c, mut m) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
             for i in 0..n {
                 let (ki, ci) = (1e4 * (1.0 + i as f64), 50.0 + 30.0 * i as f64);

@@ -105,6 +105,42 @@ impl Lanes for Plain {
 #[cfg(target_arch = "x86_64")]
 pub(crate) use x86::{Avx2, Avx512};
 
+/// A computation written once against [`Lanes`], run by [`widest`] with the
+/// widest lanes the processor has.
+pub(crate) trait Kernel {
+    /// Runs with lanes `L` made with `t`. Each implementation is
+    /// `#[inline(always)]` (and so is all it calls), so that it is compiled
+    /// into [`widest`]'s functions with their vector features.
+    fn run<L: Lanes>(&mut self, t: L::Token);
+}
+
+/// Runs `k` with AVX-512 lanes where the processor has them, else AVX2,
+/// else the portable ones.
+pub(crate) fn widest<K: Kernel>(k: &mut K) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx512f,fma")]
+        fn avx512<K: Kernel>(t: bodyvib_simd::Avx512F, k: &mut K) {
+            k.run::<Avx512>(t)
+        }
+        #[target_feature(enable = "avx2,fma")]
+        fn avx2<K: Kernel>(t: bodyvib_simd::Avx2Fma, k: &mut K) {
+            k.run::<Avx2>(t)
+        }
+        if let Some(t) = bodyvib_simd::Avx512F::detect() {
+            // SAFETY: `t` proves AVX-512F and FMA, all `avx512` enables.
+            unsafe { avx512(t, k) };
+            return;
+        }
+        if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
+            // SAFETY: `t` proves AVX2 and FMA, all `avx2` enables.
+            unsafe { avx2(t, k) };
+            return;
+        }
+    }
+    k.run::<Plain>(())
+}
+
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use std::arch::x86_64::*;

@@ -12,8 +12,8 @@
 
 use faer::c64;
 
-use super::batch::{GROWTH, Z, factor};
-use super::lanes::{Lanes, Plain};
+use super::batch::{GROWTH, Z, factor, substitute};
+use super::lanes::{Kernel, Lanes, widest};
 
 /// A complex-symmetric D(s) = K + sC + s²M (n×n, symmetric, SI) and
 /// right-hand sides gⱼ(s) = gⱼ₀ + s gⱼ₁ + s² gⱼ₂.
@@ -58,7 +58,12 @@ pub fn solve(sys: &Symmetric, omega_rad_s: &[f64], out: &mut [c64], bad: &mut [b
     if !sized || n == 0 || n > MAX_N || r == 0 {
         return;
     }
-    dispatch(sys, omega_rad_s, out, bad);
+    widest(&mut Solves {
+        sys,
+        w: omega_rad_s,
+        x: out,
+        bad,
+    });
 }
 
 /// [`groups`] for `sys.n`: room for 8, 16 or [`MAX_N`] coordinates. (Not
@@ -74,43 +79,19 @@ fn sized<L: Lanes>(t: L::Token, sys: &Symmetric, w: &[f64], x: &mut [c64], bad: 
     }
 }
 
-/// Runs [`groups`] with the widest vectors the processor has.
-fn dispatch(sys: &Symmetric, w: &[f64], x: &mut [c64], bad: &mut [bool]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use super::lanes::{Avx2, Avx512};
-        #[target_feature(enable = "avx512f,fma")]
-        fn avx512(
-            t: bodyvib_simd::Avx512F,
-            sys: &Symmetric,
-            w: &[f64],
-            x: &mut [c64],
-            bad: &mut [bool],
-        ) {
-            sized::<Avx512>(t, sys, w, x, bad)
-        }
-        #[target_feature(enable = "avx2,fma")]
-        fn avx2(
-            t: bodyvib_simd::Avx2Fma,
-            sys: &Symmetric,
-            w: &[f64],
-            x: &mut [c64],
-            bad: &mut [bool],
-        ) {
-            sized::<Avx2>(t, sys, w, x, bad)
-        }
-        if let Some(t) = bodyvib_simd::Avx512F::detect() {
-            // SAFETY: `t` proves AVX-512F and FMA, all `avx512` enables.
-            unsafe { avx512(t, sys, w, x, bad) };
-            return;
-        }
-        if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
-            // SAFETY: `t` proves AVX2 and FMA, all `avx2` enables.
-            unsafe { avx2(t, sys, w, x, bad) };
-            return;
-        }
+/// The solves as a [`Kernel`] for [`widest`].
+struct Solves<'s, 'a> {
+    sys: &'s Symmetric<'a>,
+    w: &'s [f64],
+    x: &'s mut [c64],
+    bad: &'s mut [bool],
+}
+
+impl Kernel for Solves<'_, '_> {
+    #[inline(always)]
+    fn run<L: Lanes>(&mut self, t: L::Token) {
+        sized::<L>(t, self.sys, self.w, self.x, self.bad)
     }
-    sized::<Plain>((), sys, w, x, bad)
 }
 
 /// Every group of frequencies: factorise once, then forward and back
@@ -147,23 +128,10 @@ fn groups<L: Lanes, const N: usize>(
         let growth = factor::<L, N>(t, &d, n, w, w2, &mut u, &mut p, &mut row);
         let mut finite = [true; 8];
         for (j, g) in sys.rhs.iter().enumerate() {
-            // Forward: y_i = g_i − Σ_{k<i} U_ik (y_k/Δ_k), y_k/Δ_k in `row`.
             for i in 0..n {
-                let mut y = Z::quad(w, w2, g[0][i], g[1][i], g[2][i]);
-                for k in 0..i {
-                    y = y.sub_mul(u[i][k], row[k]);
-                }
-                x[i] = y;
-                row[i] = y.mul(p[i]);
+                x[i] = Z::quad(w, w2, g[0][i], g[1][i], g[2][i]);
             }
-            // Back: x_k = (y_k − Σ_{i>k} U_ik x_i)/Δ_k.
-            for k in (0..n).rev() {
-                let mut y = x[k];
-                for i in k + 1..n {
-                    y = y.sub_mul(u[i][k], x[i]);
-                }
-                x[k] = y.mul(p[k]);
-            }
+            substitute::<L, N>(n, &u, &p, &mut row, &mut x);
             let (re, rest) = lanes.split_at_mut(width);
             let im = &mut rest[..width];
             for i in 0..n {
@@ -186,39 +154,23 @@ fn groups<L: Lanes, const N: usize>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::batch::tests::Chain;
+    use super::super::lanes::Plain;
     use super::*;
     use faer::Mat;
     use faer::linalg::solvers::Solve;
 
-    /// A chain of n masses with a mass coupling two apart, and three
-    /// right-hand sides of every kind.
+    /// The force solve's test chain, its g and two right-hand sides more
+    /// (constant, and in s² alone).
     fn chain(n: usize) -> ([Vec<f64>; 3], Vec<[Vec<f64>; 3]>) {
-        let (mut k, mut c, mut m) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
-        for i in 0..n {
-            let (ki, ci) = (1e4 * (1.0 + i as f64), 50.0 + 30.0 * i as f64);
-            m[i * n + i] = 2.0 + i as f64;
-            k[i * n + i] += ki;
-            c[i * n + i] += ci;
-            if i + 1 < n {
-                k[i * n + i] += ki;
-                k[i * n + i + 1] -= ki;
-                k[(i + 1) * n + i] -= ki;
-                c[i * n + i] += ci;
-                c[i * n + i + 1] -= ci;
-                c[(i + 1) * n + i] -= ci;
-            }
-            if i + 2 < n {
-                m[i * n + i + 2] = 0.3;
-                m[(i + 2) * n + i] = 0.3;
-            }
-        }
+        let ch = Chain::new(n);
         let v = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64)).collect::<Vec<_>>();
         let rhs = vec![
-            [v(&|_| 0.5), v(&|i| 0.3 * i - 1.0), v(&|i| i.sin())],
+            ch.g.clone(),
             [v(&|i| i.cos()), v(&|_| 0.0), v(&|_| 0.0)],
             [v(&|_| 0.0), v(&|_| 0.0), v(&|i| 1.0 + i)],
         ];
-        ([k, c, m], rhs)
+        ([ch.k, ch.c, ch.m], rhs)
     }
 
     /// Against faer's pivoted LU, for every kernel size and on every kind
