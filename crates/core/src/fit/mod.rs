@@ -10,6 +10,7 @@
 mod blocks;
 mod fitted;
 pub mod lm;
+mod objective;
 pub mod problem;
 pub mod report;
 mod respond;
