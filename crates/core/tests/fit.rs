@@ -2,7 +2,7 @@
 //! fitted back from the model's own values, noise-free, to 10⁻⁶.
 
 use bodyvib_core::fit::lm::Options;
-use bodyvib_core::fit::{Curve, FitError, Free, Quantity, fit};
+use bodyvib_core::fit::{Curve, FitError, Free, Problem, Quantity, fit};
 use bodyvib_core::frf::{Excitation, Spacing, frequency_response, grid, polar_deg};
 use bodyvib_core::model::Model;
 
@@ -260,15 +260,8 @@ fn the_best_of_several_starts_is_kept() {
         })
         .collect();
     let starts = latin_hypercube(&bounds, 6, 11);
-    let out = fit_from(
-        &model,
-        &curves,
-        &bounds,
-        &starts,
-        &Excitation::All,
-        &Options::default(),
-    )
-    .unwrap();
+    let problem = Problem::new(&model, &curves, &bounds, &Excitation::All).unwrap();
+    let out = fit_from(&problem, &starts, &Options::default()).unwrap();
     assert_eq!(out.fits.len(), 6);
     let best = out.fits[out.best].as_ref().unwrap();
     for f in out.fits.iter().flatten() {

@@ -11,7 +11,7 @@ use bodyvib_core::fit::lm::Options;
 use bodyvib_core::fit::report::{FitReport, Target};
 use bodyvib_core::fit::starts::{MAX_STARTS, fit_from_with, latin_hypercube};
 use bodyvib_core::fit::target::parse;
-use bodyvib_core::fit::{Free, Quantity};
+use bodyvib_core::fit::{Free, Problem, Quantity};
 use bodyvib_core::frf::Excitation;
 use bodyvib_core::reference::REFERENCES;
 
@@ -76,17 +76,10 @@ pub fn run(args: &FitArgs) -> Result<()> {
             p.update(d, Some(total));
         }
     };
-    let options = Options::default();
-    let fits = fit_from_with(
-        &model,
-        &curves,
-        &free,
-        &starts,
-        &excitation,
-        &options,
-        &tick,
-    )
-    .map_err(|e| anyhow!("{}: {e}", args.model))?;
+    let problem = Problem::new(&model, &curves, &free, &excitation)
+        .map_err(|e| anyhow!("{}: {e}", args.model))?;
+    let fits = fit_from_with(&problem, &starts, &Options::default(), &tick)
+        .map_err(|e| anyhow!("{}: {e}", args.model))?;
     drop(progress);
     let report = FitReport::new(&model, &free, &targets, &fits, &excitation)
         .map_err(|e| anyhow!("{}: {e}", args.model))?;

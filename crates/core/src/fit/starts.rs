@@ -10,9 +10,7 @@ use rayon::prelude::*;
 
 use super::fitted::Fitted;
 use super::lm::Options;
-use super::problem::{Curve, FitError, Free, Problem};
-use crate::frf::Excitation;
-use crate::model::Model;
+use super::problem::{FitError, Free, Problem};
 
 /// Most starts asked for at once.
 pub const MAX_STARTS: usize = 10_000;
@@ -144,20 +142,19 @@ impl Starts {
     }
 }
 
-/// Fits from every start, in parallel on rayon's pool, and keeps the best.
+/// Fits `problem` from every start, in parallel on rayon's pool, and keeps
+/// the best.
 ///
 /// # Errors
-/// As [`fit`](super::fit) for problems with the inputs; [`FitError::Sensitivity`] when
-/// no start could be evaluated at all.
+/// [`FitError::BadStart`] for a start that is not one factor a free
+/// parameter within its bounds; [`FitError::Sensitivity`] when no start
+/// could be evaluated at all.
 pub fn fit_from(
-    model: &Model,
-    curves: &[Curve],
-    free: &[Free],
+    problem: &Problem,
     starts: &[Vec<f64>],
-    excitation: &Excitation,
     options: &Options,
 ) -> Result<Starts, FitError> {
-    fit_from_with(model, curves, free, starts, excitation, options, &|| {})
+    fit_from_with(problem, starts, options, &|| {})
 }
 
 /// As [`fit_from`], calling `done` as each start's fit ends (from the
@@ -166,15 +163,11 @@ pub fn fit_from(
 /// # Errors
 /// As [`fit_from`].
 pub fn fit_from_with(
-    model: &Model,
-    curves: &[Curve],
-    free: &[Free],
+    problem: &Problem,
     starts: &[Vec<f64>],
-    excitation: &Excitation,
     options: &Options,
     done: &(dyn Fn() + Sync),
 ) -> Result<Starts, FitError> {
-    let problem = Problem::new(model, curves, free, excitation)?;
     let results: Vec<Result<Fitted, FitError>> = starts
         .par_iter()
         .map(|start| {
