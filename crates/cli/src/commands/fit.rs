@@ -210,9 +210,9 @@ fn table(r: &FitReport) -> String {
             g.name.clone(),
             g.column.clone(),
             g.points.to_string(),
-            format!("{} %", num(100.0 * g.rms_relative_error, 3)),
-            format!("{} %", num(100.0 * g.max_relative_error, 3)),
-            format!("{} %", num(100.0 * g.initial_rms_relative_error, 3)),
+            percent(g.rms_relative_error),
+            percent(g.max_relative_error),
+            percent(g.initial_rms_relative_error),
         ]);
     }
     format!(
@@ -221,16 +221,26 @@ fn table(r: &FitReport) -> String {
         e.render(),
         num(r.cost, 4),
         num(r.residual_rms, 4),
-        if r.converged {
-            "converged"
-        } else {
-            "not converged"
-        },
+        converged(r),
         r.starts,
         r.iterations,
         r.total_evaluations,
         r.error_scale,
     )
+}
+
+/// A relative error as a percentage, three significant digits (the table
+/// and the fitted file's comment say it alike).
+fn percent(x: f64) -> String {
+    format!("{} %", num(100.0 * x, 3))
+}
+
+fn converged(r: &FitReport) -> &'static str {
+    if r.converged {
+        "converged"
+    } else {
+        "not converged"
+    }
 }
 
 /// Writes the model file with the fitted values in, after checking that it
@@ -272,13 +282,13 @@ fn comment(r: &FitReport, args: &FitArgs) -> String {
     )];
     for t in &r.targets {
         lines.push(format!(
-            "Target {} ({}, {} points): r.m.s. error {} % (largest {} %), {} % before.",
+            "Target {} ({}, {} points): r.m.s. error {} (largest {}), {} before.",
             t.name,
             t.column,
             t.points,
-            num(100.0 * t.rms_relative_error, 3),
-            num(100.0 * t.max_relative_error, 3),
-            num(100.0 * t.initial_rms_relative_error, 3)
+            percent(t.rms_relative_error),
+            percent(t.max_relative_error),
+            percent(t.initial_rms_relative_error)
         ));
     }
     for p in &r.parameters {
@@ -301,11 +311,7 @@ fn comment(r: &FitReport, args: &FitArgs) -> String {
         "{} starts (seed {}), {}; cost {}, residual r.m.s. {}.",
         r.starts,
         args.seed,
-        if r.converged {
-            "converged"
-        } else {
-            "not converged"
-        },
+        converged(r),
         num(r.cost, 4),
         num(r.residual_rms, 4)
     ));
