@@ -1,0 +1,110 @@
+//! Command-line arguments (the public contract: names are read by outside checks).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+mod evaluate;
+mod fit;
+mod frf;
+mod report;
+mod simulate;
+mod sweep;
+
+pub use evaluate::{ContextArg, EvaluateArgs};
+pub use fit::{FitArgs, FitFormat};
+pub use frf::{FrfArgs, SpacingArg};
+pub use report::ReportArgs;
+pub use simulate::{KindArg, SimulateArgs, StartArg};
+pub use sweep::SweepArgs;
+
+/// Vibration of a seated person in a vehicle: models, modes and frequency responses.
+#[derive(Debug, Parser)]
+#[command(name = "bodyvib", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+    /// A further folder that model files may attach files from (repeatable).
+    /// Without it, only presets and files in the attaching file's folder or
+    /// below.
+    #[arg(long = "models-dir", value_name = "DIR", global = true)]
+    pub models_dir: Vec<std::path::PathBuf>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the built-in models with their titles and sources.
+    Models,
+    /// Parse and assemble a model and report problems.
+    Check {
+        /// A preset name (see `bodyvib models`) or a path to a model file.
+        model: String,
+    },
+    /// Print a model's parameters and its M, C, K matrices.
+    Show {
+        /// A preset name or a path to a model file.
+        model: String,
+        #[arg(long, value_enum, default_value_t = ShowFormat::Table)]
+        format: ShowFormat,
+        #[command(flatten)]
+        out: OutputArgs,
+    },
+    /// Natural frequencies and mode shapes, undamped and damped.
+    Modes {
+        /// A preset name or a path to a model file.
+        model: String,
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+        /// Also draw the mode shapes to FILE (.svg or .png): stick figures
+        /// for models with bodies, bar charts of the shapes otherwise.
+        #[arg(long, value_name = "FILE")]
+        plot: Option<PathBuf>,
+        /// With --plot: only mode N (1-based), animated (an SVG that moves).
+        #[arg(long, value_name = "N", requires = "plot")]
+        animate: Option<usize>,
+        #[command(flatten)]
+        out: OutputArgs,
+    },
+    /// Frequency responses: apparent mass, impedance and transmissibilities.
+    Frf(FrfArgs),
+    /// Whole-body vibration exposure of measured records (ISO 2631-1, EU Directive 2002/44/EC).
+    Evaluate(EvaluateArgs),
+    /// Time-domain response of a model to input acceleration records or a sine.
+    Simulate(SimulateArgs),
+    /// One self-contained HTML report of a model: parameters, natural
+    /// frequencies (beside the paper's Table 6 for its presets), damped
+    /// modes, response and mode-shape figures, and a record's exposure.
+    Report(ReportArgs),
+    /// Population or design sweep: variants with parameters scaled by random
+    /// factors, each with its natural frequencies and apparent-mass peak (CSV).
+    Sweep(SweepArgs),
+    /// Identification: fit parameters to measured (or reference) apparent
+    /// mass and transmissibilities, with standard errors and 95 % intervals.
+    Fit(FitArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// Write to FILE instead of standard output (written whole or not at all;
+    /// `-` is standard output).
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Aligned columns with units, for people.
+    Table,
+    /// JSON, for programs.
+    Json,
+    /// Comma-separated values, one row a frequency or a mode.
+    Csv,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ShowFormat {
+    /// Aligned, for people.
+    Table,
+    /// JSON, for programs.
+    Json,
+}

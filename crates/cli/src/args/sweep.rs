@@ -1,0 +1,30 @@
+//! Arguments of `sweep`.
+
+use clap::Args;
+
+use super::OutputArgs;
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// A preset name or a path to a model file.
+    pub model: String,
+    /// `NAME=LO..HI`: multiply parameter NAME by a uniform random factor in
+    /// [LO, HI]; `all-stiffness=LO..HI` / `all-damping=LO..HI`: each
+    /// stiffness / damping parameter independently. Repeatable.
+    #[arg(long, value_name = "NAME=LO..HI", required = true)]
+    pub vary: Vec<String>,
+    /// Number of variants.
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    pub samples: usize,
+    /// Seed of the random factors (the same seed gives the same rows).
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Threads (default: every core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Points of the apparent-mass grid (log-spaced, 0.3 to 20 Hz).
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub points: usize,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
