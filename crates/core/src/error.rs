@@ -59,8 +59,23 @@ pub enum AnalysisError {
     )]
     NotFinite(&'static str),
     /// The dynamic stiffness is singular at a frequency (an undamped resonance hit exactly).
-    #[error("the response is unbounded at {0} Hz (an undamped resonance)")]
+    #[error("the response is unbounded at {} Hz (an undamped resonance)", significant(*.0, 6))]
     Singular(f64),
+}
+
+/// `x` for a message with `digits` significant digits (a grid's frequency
+/// is 0.501187, not 0.5011872336272722), in scientific notation outside
+/// 10⁻³ … 10⁶.
+pub(crate) fn significant(x: f64, digits: i32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    if (1e-3..1e6).contains(&x.abs()) {
+        let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+        ((x * scale).round() / scale).to_string()
+    } else {
+        format!("{x:.*e}", (digits - 1) as usize)
+    }
 }
 
 /// Why a frequency grid cannot be built.
@@ -99,5 +114,29 @@ fn list(names: &[String]) -> String {
         "none".into()
     } else {
         names.join(", ")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_singular_frequency_is_written_to_six_digits() {
+        let at = |f: f64| AnalysisError::Singular(f).to_string();
+        assert_eq!(
+            at(0.5011872336272722),
+            "the response is unbounded at 0.501187 Hz (an undamped resonance)"
+        );
+        assert_eq!(
+            at(4.0),
+            "the response is unbounded at 4 Hz (an undamped resonance)"
+        );
+        assert_eq!(
+            at(6.752372371178296e39),
+            "the response is unbounded at 6.75237e39 Hz (an undamped resonance)"
+        );
+        assert_eq!(significant(0.0001234567, 4), "1.235e-4");
+        assert_eq!(significant(-2.5, 6), "-2.5");
     }
 }

@@ -25,13 +25,5 @@ pub use sensitivity::{Sensitivity, SensitivityError, sensitivity, sensitivity_at
 /// A factor for messages: four significant digits, in scientific notation
 /// outside 10⁻³ … 10⁶ (bounds may be as wide as 10⁻³⁰⁰ … 10³⁰⁰).
 pub(crate) fn figure(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return x.to_string();
-    }
-    if (1e-3..1e6).contains(&x.abs()) {
-        let scale = 10f64.powi(3 - x.abs().log10().floor() as i32);
-        ((x * scale).round() / scale).to_string()
-    } else {
-        format!("{x:.3e}")
-    }
+    crate::error::significant(x, 4)
 }
