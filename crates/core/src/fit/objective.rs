@@ -26,9 +26,9 @@ impl<'p, 'a> Objective<'p, 'a> {
     /// curve's (`None` for the apparent mass).
     fn points(&self, mut each: impl FnMut(usize, usize, usize, Option<usize>)) {
         let p = self.problem;
-        for (c, (curve, out)) in p.curves.iter().zip(&p.output_index).enumerate() {
-            for (k, f) in curve.frequency_hz.iter().enumerate() {
-                each(c, k, p.all.partition_point(|x| x < f), *out);
+        for (c, (place, out)) in p.place.iter().zip(&p.output_index).enumerate() {
+            for (k, &i) in place.iter().enumerate() {
+                each(c, k, i, *out);
             }
         }
     }

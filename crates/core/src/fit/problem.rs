@@ -130,6 +130,8 @@ pub struct Problem<'a> {
     pub(super) output_index: Vec<Option<usize>>,
     /// Each curve's measured values as complex numbers, where it has phases.
     pub(super) measured: Vec<Vec<c64>>,
+    /// Where each curve's frequencies are among `all`.
+    pub(super) place: Vec<Vec<usize>>,
     pub(super) plan: Plan,
     pub(super) points: usize,
 }
@@ -209,6 +211,13 @@ impl<'a> Problem<'a> {
             })
             .collect::<Result<_, _>>()?;
         let plan = Plan::new(model, &names, excitation)?;
+        let place = (curves.iter())
+            .map(|c| {
+                (c.frequency_hz.iter())
+                    .map(|f| all.partition_point(|x| x < f))
+                    .collect()
+            })
+            .collect();
         let measured = (curves.iter())
             .map(|c| match &c.phase_deg {
                 Some(phase) => (c.magnitude.iter().zip(phase))
@@ -224,6 +233,7 @@ impl<'a> Problem<'a> {
             all,
             output_index,
             measured,
+            place,
             plan,
             points,
         })
