@@ -25,6 +25,33 @@ impl ParameterValues {
 }
 
 impl Model {
+    /// Gives parameter `i` the value `value` (SI) in place of its
+    /// definition, so that every later evaluation (and the parameters
+    /// defined from it) uses it; returns false, changing nothing, when `i`
+    /// names no parameter. The value is not checked: refuse one that is not
+    /// finite before.
+    ///
+    /// # Example
+    /// ```
+    /// let mut m = bodyvib_core::presets::load("seated7")?;
+    /// let i = m.parameters.iter().position(|p| p.name == "k1z").unwrap();
+    /// assert!(m.set_parameter(i, 2.0e5));
+    /// assert_eq!(m.parameter_values()?.values()[i], 2.0e5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn set_parameter(&mut self, i: usize, value: f64) -> bool {
+        let Some(p) = self.parameters.get_mut(i) else {
+            return false;
+        };
+        let text = value.to_string();
+        p.value.expr = crate::expr::Expr {
+            kind: crate::expr::ExprKind::Number(value),
+            span: 0..text.len(),
+        };
+        p.value.text = text;
+        true
+    }
+
     /// Evaluates every parameter (SI units).
     ///
     /// # Errors

@@ -39,7 +39,7 @@ pub mod stream;
 use faer::Mat;
 
 pub use model::{Channel, ChannelChoice, Quantity};
-pub use response::{MAX_VALUES, TimeResponse};
+pub use response::{MAX_VALUES, Sampled, SimulateOptions, TimeResponse};
 
 /// How the model starts.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -4,8 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::convert::{InputKind, MotionBlock, ToMotion};
 use super::model::{Channel, ChannelChoice, Quantity};
-use super::{SimError, Simulator};
+use super::{Drive, Options, SimError, Simulator, Start};
 use crate::system::System;
 
 /// Values [`System::simulate`] keeps in memory at most (2 GiB of f64).
@@ -90,6 +91,30 @@ impl TimeResponse {
     }
 }
 
+/// One input's samples for [`System::simulate_with`]: its name, what the
+/// samples are, and the samples.
+#[derive(Debug, Clone, Copy)]
+pub struct Sampled<'a> {
+    /// The input's name.
+    pub name: &'a str,
+    /// Accelerations (integrated in the simulator), or velocities or
+    /// displacements (then the input's whole motion is given, and
+    /// differentiated as `bodyvib simulate --input-kind` does; see
+    /// [`ToMotion`]).
+    pub kind: InputKind,
+    /// m/s², m/s or m (rad/s², rad/s, rad for a rotation).
+    pub samples: &'a [f64],
+}
+
+/// How [`System::simulate_with`] runs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SimulateOptions {
+    /// The initial state.
+    pub start: Start,
+    /// Which channels to report.
+    pub channels: ChannelChoice,
+}
+
 impl System {
     /// The response to input accelerations given by input name (m/s², or
     /// rad/s²), sampled at `fs_hz`; inputs not named stay still. Every output
@@ -114,26 +139,77 @@ impl System {
         fs_hz: f64,
         inputs: &[(&str, &[f64])],
     ) -> Result<TimeResponse, SimError> {
-        let mut order: Vec<Option<&[f64]>> = vec![None; self.m()];
-        for (name, x) in inputs {
-            match self.input_index(name) {
-                Some(j) if order[j].is_none() => order[j] = Some(x),
+        let sampled: Vec<Sampled> = inputs
+            .iter()
+            .map(|&(name, samples)| Sampled {
+                name,
+                kind: InputKind::Acceleration,
+                samples,
+            })
+            .collect();
+        self.simulate_with(fs_hz, &sampled, &SimulateOptions::default())
+    }
+
+    /// As [`System::simulate`], each input's samples of the kind it names
+    /// (accelerations, velocities or displacements), with the start and
+    /// channels of `options`.
+    ///
+    /// # Errors
+    /// As [`System::simulate`].
+    ///
+    /// # Example
+    /// A seat moving 1 mm at 2 Hz, given as its displacement: the head
+    /// follows it (a rigid body below the first mode), so its displacement
+    /// is close to the seat's.
+    /// ```
+    /// use bodyvib_core::sim::convert::InputKind;
+    /// use bodyvib_core::sim::{Sampled, SimulateOptions};
+    /// let sys = bodyvib_core::presets::load("seated7")?.assemble()?;
+    /// let u: Vec<f64> = (0..4000)
+    ///     .map(|k| 1e-3 * (2.0 * std::f64::consts::PI * 2.0 * k as f64 / 1000.0).sin())
+    ///     .collect();
+    /// let seat = Sampled { name: "seat", kind: InputKind::Displacement, samples: &u };
+    /// let t = sys.simulate_with(1000.0, &[seat], &SimulateOptions::default())?;
+    /// let head = t.displacement("head_vertical")?;
+    /// assert_eq!(head.len(), 4000);
+    /// assert!(head.iter().all(|h| h.abs() < 2e-3));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn simulate_with(
+        &self,
+        fs_hz: f64,
+        inputs: &[Sampled],
+        options: &SimulateOptions,
+    ) -> Result<TimeResponse, SimError> {
+        let mut order: Vec<Option<&Sampled>> = vec![None; self.m()];
+        for s in inputs {
+            match self.input_index(s.name) {
+                Some(j) if order[j].is_none() => order[j] = Some(s),
                 _ => {
                     return Err(SimError::UnknownInput {
-                        name: name.to_string(),
+                        name: s.name.to_string(),
                         available: self.inputs.iter().map(|u| u.name.clone()).collect(),
                     });
                 }
             }
         }
-        let n = inputs.first().map_or(0, |(_, x)| x.len());
-        if let Some((_, x)) = inputs.iter().find(|(_, x)| x.len() != n) {
+        let n = inputs.first().map_or(0, |s| s.samples.len());
+        if let Some(s) = inputs.iter().find(|s| s.samples.len() != n) {
             return Err(SimError::UnequalLengths {
                 first: n,
-                other: x.len(),
+                other: s.samples.len(),
             });
         }
-        let mut sim = Simulator::new(self, fs_hz, ChannelChoice::default())?;
+        let given: Vec<bool> = order
+            .iter()
+            .map(|s| s.is_some_and(|s| s.kind != InputKind::Acceleration))
+            .collect();
+        let setup = Options {
+            channels: options.channels,
+            given_motion: given,
+            start: options.start,
+        };
+        let mut sim = Simulator::with_options(self, fs_hz, &setup)?;
         let p = sim.channels().len();
         if (n as u64).saturating_mul(p as u64) > MAX_VALUES {
             return Err(SimError::TooLong {
@@ -141,10 +217,32 @@ impl System {
                 limit: MAX_VALUES,
             });
         }
+        // Velocities and displacements become the whole motion first (the
+        // converter looks ahead, so the record is converted in full).
+        let motions: Vec<Option<MotionBlock>> = order
+            .iter()
+            .map(|s| {
+                s.filter(|s| s.kind != InputKind::Acceleration).map(|s| {
+                    let mut to = ToMotion::new(s.kind, fs_hz);
+                    let mut block = MotionBlock::default();
+                    to.process(s.samples, &mut block);
+                    to.finish(&mut block);
+                    block
+                })
+            })
+            .collect();
         let zeros = vec![0.0; n];
-        let blocks: Vec<&[f64]> = order.iter().map(|x| x.unwrap_or(&zeros)).collect();
+        let drives: Vec<Drive> = order
+            .iter()
+            .zip(&motions)
+            .map(|(s, m)| match (s, m) {
+                (_, Some(m)) => m.as_drive(),
+                (Some(s), None) => Drive::Acceleration(s.samples),
+                (None, None) => Drive::Acceleration(&zeros),
+            })
+            .collect();
         let mut rows = Vec::with_capacity(n * p);
-        sim.process(&blocks, &mut rows)?;
+        sim.process_motion(&drives, &mut rows)?;
         sim.finish(&mut rows);
         let columns = (0..p)
             .map(|c| rows.iter().skip(c).step_by(p).copied().collect())

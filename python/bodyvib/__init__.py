@@ -1,0 +1,159 @@
+"""bodyvib: the vibration of a seated person — models in TOML files,
+modes, frequency and time responses, and ISO 2631-1 exposure — from
+Python, numpy in and numpy out.
+
+>>> import bodyvib
+>>> system = bodyvib.Model.load("seated7").assemble()
+>>> modes = system.modes()
+>>> round(float(modes.frequency_hz[0]), 3)
+0.434
+
+See docs/python.md for a walk-through. Units are SI throughout.
+"""
+
+from __future__ import annotations
+
+import json as _json
+import os as _os
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
+
+from . import _native
+from ._native import (
+    AnalysisError,
+    Error,
+    ExposureError,
+    Model,
+    ModelError,
+    System,
+    presets,
+    weight,
+)
+from ._results import (
+    DampedModes,
+    Evaluation,
+    ExposureReport,
+    FrequencyResponse,
+    Modes,
+    StateSpace,
+    TimeResponse,
+)
+
+__version__ = _native.__version__
+
+__all__ = [
+    "AnalysisError",
+    "DampedModes",
+    "Error",
+    "Evaluation",
+    "ExposureError",
+    "ExposureReport",
+    "FrequencyResponse",
+    "Model",
+    "ModelError",
+    "Modes",
+    "StateSpace",
+    "System",
+    "TimeResponse",
+    "evaluate",
+    "evaluate_file",
+    "presets",
+    "sweep",
+    "weight",
+]
+
+
+def evaluate(
+    x: Any,
+    fs: float,
+    axis: str = "z",
+    context: str = "health",
+    *,
+    tau: float = 1.0,
+    spectrum: bool = False,
+) -> Evaluation:
+    """Evaluates the signal ``x`` (m/s², or rad/s² for a rotational axis)
+    sampled at ``fs`` Hz as ``axis`` (x, y, z, rx, ry, rz) of ``context``
+    (health, comfort, backrest, feet, rotational) by ISO 2631-1: its
+    weighting and k, a_w, VDV, MSDV, MTVV over ``tau`` s, peak and crest
+    factor, and with ``spectrum=True`` its one-third-octave bands.
+
+    Raises ``ValueError`` for an axis the context does not weight, a
+    sampling rate too low for the weighting, no samples or a sample that is
+    not finite."""
+    return Evaluation.from_json(
+        _json.loads(_native.evaluate(x, fs, axis, context, tau, spectrum))
+    )
+
+
+def evaluate_file(
+    path: Union[str, "_os.PathLike[str]"],
+    context: str = "health",
+    *,
+    duration: Union[None, float, str] = None,
+    fs: Optional[float] = None,
+    sensitivity: Optional[float] = None,
+    columns: Optional[Sequence[str]] = None,
+    axis: Optional[str] = None,
+    weighting: Optional[str] = None,
+    tau: float = 1.0,
+    spectrum: bool = True,
+) -> ExposureReport:
+    """Evaluates a record file (CSV with a time column or ``fs``; WAV) as
+    ``bodyvib evaluate FILE`` does: the axes its columns name (or
+    ``columns``, ``axis``, ``weighting`` as on the command line), and for
+    health the day's exposure A(8) and VDV against the EU directive, for
+    a daily ``duration`` (seconds, or text such as ``"2h"``, ``"1h30m"``;
+    default: the record's own length).
+
+    Raises ``bodyvib.ExposureError`` for a file that cannot be read or
+    holds values that cannot be evaluated, ``ValueError`` for arguments."""
+    text = _native.evaluate_file(
+        _os.fspath(path),
+        context,
+        duration,
+        fs,
+        sensitivity,
+        list(columns) if columns is not None else None,
+        axis,
+        weighting,
+        tau,
+        spectrum,
+    )
+    return ExposureReport.from_json(_json.loads(text))
+
+
+def sweep(
+    model: Model,
+    vary: Mapping[str, Tuple[float, float]],
+    samples: int,
+    *,
+    seed: int = 0,
+    points: int = 200,
+    start: int = 0,
+    threads: Optional[int] = None,
+    as_frame: Optional[bool] = None,
+):
+    """Variants ``start .. start + samples`` of ``model``, each varied
+    parameter (by name, an attached model's by prefix, or
+    ``"all-stiffness"`` / ``"all-damping"``) multiplied by a uniform random
+    factor in ``(lo, hi)``: per variant the parameters' values, the elastic
+    natural frequencies ``f1_hz`` … and the apparent-mass peak on a
+    ``points``-point log grid over 0.3–20 Hz — the columns of
+    ``bodyvib sweep``. Variant i draws from its own stream of ``seed``, so
+    any partition into batches (``start``) gives the same rows.
+
+    Returns a pandas DataFrame when pandas is installed (or
+    ``as_frame=True``), else a dict of numpy arrays."""
+    columns = _native.sweep(model, dict(vary), samples, seed, points, start, threads)
+    if as_frame is None:
+        try:
+            import pandas  # noqa: F401, PLC0415
+        except ImportError:
+            as_frame = False
+        else:
+            as_frame = True
+    if not as_frame:
+        return columns
+    import pandas as pd  # noqa: PLC0415
+
+    return pd.DataFrame(columns)

@@ -1,0 +1,173 @@
+//! `bodyvib.weight`, `bodyvib.evaluate` and `bodyvib.evaluate_file`: the
+//! exposure crate on numpy arrays and record files. Results cross as the
+//! JSON of `bodyvib evaluate --format json` (the same keys), which the
+//! Python layer turns into `bodyvib.Evaluation` and
+//! `bodyvib.ExposureReport`.
+
+use std::path::PathBuf;
+
+use bodyvib_exposure::Weighting;
+use bodyvib_exposure::assess::assess;
+use bodyvib_exposure::context::Context;
+use bodyvib_exposure::evaluate::{AxisChoice, EvalOptions, evaluate as evaluate_record, plan_axes};
+use bodyvib_exposure::record::{ReadOptions, open, parse_duration};
+use bodyvib_exposure::signal::{Axis, evaluate_signal_with};
+use pyo3::prelude::*;
+
+use crate::arrays::{floats, vector};
+use crate::errors;
+
+fn context_of(text: &str) -> PyResult<Context> {
+    text.parse::<Context>()
+        .map_err(|e| errors::value(format!("context: {e}")))
+}
+
+fn axis_of(text: &str) -> PyResult<Axis> {
+    Ok(match text {
+        "x" => Axis::X,
+        "y" => Axis::Y,
+        "z" => Axis::Z,
+        "rx" => Axis::Rx,
+        "ry" => Axis::Ry,
+        "rz" => Axis::Rz,
+        other => {
+            return Err(errors::value(format!(
+                "axis `{other}`: expected x, y, z, rx, ry or rz"
+            )));
+        }
+    })
+}
+
+fn json<T: serde::Serialize>(value: &T) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| errors::value(format!("cannot serialise: {e}")))
+}
+
+/// The signal `x` (m/s² or rad/s²) at `fs` Hz frequency-weighted by
+/// `weighting` (ISO 8041-1: Wb, Wc, Wd, We, Wf, Wh, Wj, Wk, Wm; as
+/// `bodyvib evaluate` weights it), as an array of the same length.
+///
+/// Raises `ValueError` for an unknown weighting or a sampling rate below
+/// twice the weighting's upper band limit, and for samples that are not
+/// finite.
+#[pyfunction]
+pub fn weight<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    fs: f64,
+    weighting: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let w: Weighting = weighting
+        .parse()
+        .map_err(|e| errors::value(format!("weighting: {e}")))?;
+    let x = vector(x, "x")?;
+    if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+        return Err(errors::value(format!("x: sample {k} is not finite")));
+    }
+    let out = py
+        .detach(move || {
+            let mut filter = w.digital(fs)?;
+            let mut out = Vec::with_capacity(x.len());
+            filter.process(&x, &mut out);
+            filter.finish(&mut out);
+            Ok(out)
+        })
+        .map_err(|e: bodyvib_exposure::ExposureError| errors::exposure(&e))?;
+    Ok(floats(py, out).into_any())
+}
+
+/// The ISO 2631-1 evaluation of one axis, as JSON (see the Python
+/// `bodyvib.evaluate`).
+#[pyfunction]
+#[pyo3(signature = (x, fs, axis = "z", context = "health", tau = 1.0, spectrum = false))]
+pub fn evaluate(
+    py: Python<'_>,
+    x: &Bound<'_, PyAny>,
+    fs: f64,
+    axis: &str,
+    context: &str,
+    tau: f64,
+    spectrum: bool,
+) -> PyResult<String> {
+    let axis = axis_of(axis)?;
+    let context = context_of(context)?;
+    let x = vector(x, "x")?;
+    let options = EvalOptions {
+        tau_s: tau,
+        spectrum,
+        ..EvalOptions::default()
+    };
+    let r = py
+        .detach(move || evaluate_signal_with(fs, &x, axis, context, &options))
+        .map_err(|e| errors::exposure(&e))?;
+    json(&r)
+}
+
+/// The evaluation of a record file (CSV or WAV) as `bodyvib evaluate
+/// --format json` gives it, as JSON (see the Python
+/// `bodyvib.evaluate_file`).
+#[pyfunction]
+#[pyo3(signature = (path, context = "health", duration = None, fs = None, sensitivity = None,
+    columns = None, axis = None, weighting = None, tau = 1.0, spectrum = true))]
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_file(
+    py: Python<'_>,
+    path: PathBuf,
+    context: &str,
+    duration: Option<&Bound<'_, PyAny>>,
+    fs: Option<f64>,
+    sensitivity: Option<f64>,
+    columns: Option<Vec<String>>,
+    axis: Option<String>,
+    weighting: Option<&str>,
+    tau: f64,
+    spectrum: bool,
+) -> PyResult<String> {
+    let context = context_of(context)?;
+    let exposure_s = match duration.filter(|d| !d.is_none()) {
+        None => None,
+        Some(d) => Some(match d.extract::<f64>() {
+            Ok(s) => s,
+            Err(_) => parse_duration(&d.extract::<String>()?)
+                .map_err(|e| errors::value(format!("duration: {e}")))?,
+        }),
+    };
+    if let Some(s) = exposure_s.filter(|s| !(s.is_finite() && *s > 0.0)) {
+        return Err(errors::value(format!(
+            "duration: {s} s is not a positive time"
+        )));
+    }
+    let weighting = weighting
+        .map(str::parse::<Weighting>)
+        .transpose()
+        .map_err(|e| errors::value(format!("weighting: {e}")))?;
+    let choice = AxisChoice {
+        columns: columns.unwrap_or_default(),
+        axis,
+        weighting,
+    };
+    let options = EvalOptions {
+        tau_s: tau,
+        spectrum,
+        ..EvalOptions::default()
+    };
+    let read = ReadOptions {
+        fs_hz: fs,
+        sensitivity,
+    };
+    let name = path.display().to_string();
+    let at = |e: bodyvib_exposure::ExposureError| {
+        let err = errors::exposure(&e);
+        let message = format!("{name}: {e}");
+        let _ = err.value(py).setattr("args", (message,));
+        err
+    };
+    let report = py
+        .detach(|| {
+            let mut source = open(&path, &read)?;
+            let axes = plan_axes(source.channels(), context, &choice)?;
+            let r = evaluate_record(source.as_mut(), &axes, &options, &mut |_, _| {})?;
+            Ok(assess(context, vec![(r, exposure_s)]))
+        })
+        .map_err(at)?;
+    json(&report.with_files(std::slice::from_ref(&name)))
+}

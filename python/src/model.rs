@@ -1,0 +1,220 @@
+//! `bodyvib.Model`: a parsed model file, with parameter values set from
+//! Python, assembled into a `bodyvib.System`.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use bodyvib_core::Model;
+use bodyvib_core::model::LiftError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+
+use crate::errors;
+use crate::system::PySystem;
+
+/// A model: coordinates, inputs, energies or bodies and joints, outputs and
+/// parameters, read from a `bodyvib-model/1` TOML file or a preset.
+///
+/// Parameter values are SI (kg, N/m, N·s/m, m, …). `with_parameters`
+/// returns a new model; a model never changes.
+#[pyclass(module = "bodyvib", name = "Model", frozen)]
+pub struct PyModel {
+    /// The model with the values set from Python in place of their
+    /// definitions ([`Model::set_parameter`]).
+    pub(crate) model: Arc<Model>,
+    /// The values set, by name, for pickling (a prefixed name is lifted
+    /// again when unpickled).
+    set: Vec<(String, f64)>,
+}
+
+impl PyModel {
+    fn new(model: Model) -> PyModel {
+        PyModel {
+            model: Arc::new(model),
+            set: Vec::new(),
+        }
+    }
+
+    /// The parameter values with those set here (SI, in model order).
+    pub(crate) fn values(&self, py: Python<'_>) -> PyResult<bodyvib_core::model::ParameterValues> {
+        self.model
+            .parameter_values()
+            .map_err(|e| errors::model(py, &e))
+    }
+
+    /// The system this model assembles to.
+    pub(crate) fn system(&self, py: Python<'_>) -> PyResult<bodyvib_core::System> {
+        let values = self.values(py)?;
+        let model = self.model.clone();
+        py.detach(move || model.assemble_with(&values))
+            .map_err(|e| errors::model(py, &e))
+    }
+
+    /// A copy with `values` (name → SI value) set.
+    fn with_set(&self, py: Python<'_>, values: &[(String, f64)]) -> PyResult<PyModel> {
+        let mut model = (*self.model).clone();
+        let mut set = self.set.clone();
+        for (name, value) in values {
+            if !value.is_finite() {
+                return Err(errors::value(format!(
+                    "parameter `{name}`: {value} is not a finite number"
+                )));
+            }
+            let i = model.lift_parameter(name).map_err(|e| match e {
+                LiftError::Unknown { available, .. } => errors::value(format!(
+                    "the model has no parameter `{name}` (parameters: {})",
+                    available.join(", ")
+                )),
+                LiftError::Model(m) => errors::model(py, &m),
+            })?;
+            model.set_parameter(i, *value);
+            match set.iter_mut().find(|(n, _)| n == name) {
+                Some(entry) => entry.1 = *value,
+                None => set.push((name.clone(), *value)),
+            }
+        }
+        let out = PyModel {
+            model: Arc::new(model),
+            set,
+        };
+        // Check now that the values evaluate, rather than at the first use.
+        out.values(py)?;
+        Ok(out)
+    }
+}
+
+#[pymethods]
+impl PyModel {
+    /// Loads a preset by name, or a model file by path (str or os.PathLike).
+    ///
+    /// Raises `bodyvib.ModelError` (with `file`, `line`, `column`) for a
+    /// file that cannot be read or is not a valid model.
+    #[staticmethod]
+    fn load(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+        let model = if let Ok(s) = spec.cast::<PyString>() {
+            let s = s.to_str()?.to_string();
+            py.detach(move || bodyvib_core::presets::load(&s))
+        } else {
+            let path: PathBuf = spec.extract()?;
+            py.detach(move || Model::from_path(&path))
+        };
+        model.map(PyModel::new).map_err(|e| errors::model(py, &e))
+    }
+
+    /// Parses a model from TOML text; `origin` names it in messages (and, as
+    /// a path, is where attached files are found from).
+    #[staticmethod]
+    #[pyo3(signature = (text, origin = "<string>"))]
+    fn from_toml(py: Python<'_>, text: &str, origin: &str) -> PyResult<PyModel> {
+        Model::from_toml(text, origin)
+            .map(PyModel::new)
+            .map_err(|e| errors::model(py, &e))
+    }
+
+    /// The model's short name (`[model] name`).
+    #[getter]
+    fn name(&self) -> String {
+        self.model.info.name.clone()
+    }
+
+    /// The model's title (`[model] title`).
+    #[getter]
+    fn title(&self) -> String {
+        self.model.info.title.clone()
+    }
+
+    /// Where the model came from: a file path or `preset NAME`.
+    #[getter]
+    fn origin(&self) -> String {
+        self.model.origin.clone()
+    }
+
+    /// The model file's TOML text (as written; values set from Python are
+    /// not in it).
+    #[getter]
+    fn text(&self) -> String {
+        self.model.text().to_string()
+    }
+
+    /// Every parameter's value (SI), by name, in file order, with the values
+    /// set by `with_parameters` (and those defined from them) applied.
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let values = self.values(py)?;
+        let d = PyDict::new(py);
+        for (p, v) in self.model.parameters.iter().zip(values.values()) {
+            d.set_item(&p.name, v)?;
+        }
+        Ok(d)
+    }
+
+    /// A new model with parameters set by name (SI values): a parameter
+    /// defined from another follows it. An attached model's parameter is
+    /// named by its prefix: `occupant.k1z`, or given as a dict
+    /// (`with_parameters(**{"occupant.k1z": 1.3e5})`).
+    #[pyo3(signature = (**values))]
+    fn with_parameters(
+        &self,
+        py: Python<'_>,
+        values: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<PyModel> {
+        let mut pairs = Vec::new();
+        if let Some(d) = values {
+            for (k, v) in d.iter() {
+                let name: String = k.extract()?;
+                let value: f64 = v.extract().map_err(|_| {
+                    errors::value(format!("parameter `{name}`: the value must be a number"))
+                })?;
+                pairs.push((name, value));
+            }
+        }
+        self.with_set(py, &pairs)
+    }
+
+    /// The generalized coordinates' names.
+    #[getter]
+    fn coordinates(&self) -> Vec<String> {
+        self.model.coordinates.iter().map(|c| c.name.clone()).collect()
+    }
+
+    /// Assembles the equations of motion (Lagrange's equations of the
+    /// energies, or the linearised bodies and joints).
+    ///
+    /// Raises `bodyvib.ModelError` for a model whose values make it invalid
+    /// (a singular mass matrix, a negative stiffness…).
+    fn assemble(slf: &Bound<'_, Self>, py: Python<'_>) -> PyResult<PySystem> {
+        let sys = slf.get().system(py)?;
+        Ok(PySystem::new(sys, slf.clone().unbind()))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Model({:?}, origin={:?}, parameters set: {})",
+            self.model.info.name,
+            self.model.origin,
+            self.set.len()
+        )
+    }
+
+    /// Pickled as its text, origin and the values set.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Py<PyAny>)> {
+        let restore = py.import("bodyvib._native")?.getattr("_model_from_state")?;
+        let args = (
+            self.model.text().to_string(),
+            self.model.origin.clone(),
+            self.set.clone(),
+        );
+        Ok((restore, args.into_pyobject(py)?.into_any().unbind()))
+    }
+}
+
+/// Rebuilds a pickled model.
+#[pyfunction]
+pub fn _model_from_state(
+    py: Python<'_>,
+    text: &str,
+    origin: &str,
+    set: Vec<(String, f64)>,
+) -> PyResult<PyModel> {
+    PyModel::from_toml(py, text, origin)?.with_set(py, &set)
+}
