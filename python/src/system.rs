@@ -161,6 +161,15 @@ impl PySystem {
         result(py, "StateSpace", &kw)
     }
 
+    /// `state_space(coordinates).to_control()`: a `control.StateSpace`
+    /// (python-control) driven by the inputs' accelerations, with the names
+    /// of states, inputs and outputs. Raises ImportError without
+    /// python-control.
+    #[pyo3(signature = (coordinates = false))]
+    fn to_control<'py>(&self, py: Python<'py>, coordinates: bool) -> PyResult<Bound<'py, PyAny>> {
+        self.state_space(py, coordinates)?.call_method0("to_control")
+    }
+
     /// Undamped modes: K φ = ω² M φ, shapes mass-normalised (φᵀ M φ = 1).
     /// Returns a `bodyvib.Modes`.
     ///

@@ -419,3 +419,80 @@ fn drives_are_checked() {
     assert!(matches!(e, SimError::DriveMismatch { input: 0, .. }), "{e}");
     assert!(out.is_empty());
 }
+
+/// `System::simulate_with`: a displacement or a velocity record of a sine
+/// moves the mass by the closed-form transmissibility once the start has
+/// died away, |T| = √((k² + (cω)²) / ((k − mω²)² + (cω)²)), and both give
+/// the same motion.
+#[test]
+fn simulate_with_takes_displacement_and_velocity_records() {
+    use bodyvib_core::sim::{Sampled, SimulateOptions};
+    let (sys, wn, zeta) = sdof();
+    let (fs, f, amp) = (1000.0, 3.0, 2e-3);
+    let w = 2.0 * PI * f;
+    let (r, c2) = (w / wn, (2.0 * zeta * w / wn).powi(2));
+    let t_closed = ((1.0 + c2) / ((1.0 - r * r).powi(2) + c2)).sqrt();
+    let n = 10_000;
+    let u: Vec<f64> = (0..n)
+        .map(|k| amp * (w * k as f64 / fs).sin())
+        .collect();
+    let v: Vec<f64> = (0..n)
+        .map(|k| amp * w * (w * k as f64 / fs).cos())
+        .collect();
+    let run = |kind, samples: &[f64]| {
+        let seat = Sampled {
+            name: "seat",
+            kind,
+            samples,
+        };
+        sys.simulate_with(fs, &[seat], &SimulateOptions::default())
+            .unwrap()
+            .displacement("mass")
+            .unwrap()
+            .to_vec()
+    };
+    let by_u = run(InputKind::Displacement, &u);
+    let by_v = run(InputKind::Velocity, &v);
+    assert_eq!(by_u.len(), n);
+    // The last 2 s, six periods: the amplitude against the closed form.
+    let tail = |z: &[f64]| z[n - 2000..].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    for z in [&by_u, &by_v] {
+        let ratio = tail(z) / amp;
+        assert!((ratio / t_closed - 1.0).abs() < 2e-3, "{ratio} vs {t_closed}");
+    }
+    let gap = by_u[n - 2000..]
+        .iter()
+        .zip(&by_v[n - 2000..])
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    assert!(gap < 1e-3 * amp * t_closed, "{gap}");
+}
+
+/// `System::simulate_with` refuses an input named twice and one the model
+/// does not have, as `simulate` does.
+#[test]
+fn simulate_with_refuses_twice_named_and_unknown_inputs() {
+    use bodyvib_core::sim::{Sampled, SimulateOptions};
+    let (sys, _, _) = sdof();
+    let a = vec![0.0; 100];
+    let seat = |samples| Sampled {
+        name: "seat",
+        kind: InputKind::Velocity,
+        samples,
+    };
+    let twice = sys
+        .simulate_with(1000.0, &[seat(&a), seat(&a)], &SimulateOptions::default())
+        .unwrap_err();
+    assert_eq!(
+        twice.to_string(),
+        "no input `seat` to drive, or named twice (inputs: seat)"
+    );
+    let floor = Sampled {
+        name: "floor",
+        kind: InputKind::Acceleration,
+        samples: &a,
+    };
+    assert!(matches!(
+        sys.simulate_with(1000.0, &[seat(&a), floor], &SimulateOptions::default()),
+        Err(SimError::UnknownInput { .. })
+    ));
+}
