@@ -88,6 +88,41 @@ impl PySystem {
         matrix(py, &self.sys.stiffness.qu).into_any()
     }
 
+    /// The inputs' own terms M_uu (m × m): with C_uu and K_uu they give the
+    /// force of the inputs on the body.
+    #[getter(M_uu)]
+    fn mass_uu<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        matrix(py, &self.sys.mass.uu).into_any()
+    }
+
+    /// C_uu (m × m).
+    #[getter(C_uu)]
+    fn damping_uu<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        matrix(py, &self.sys.damping.uu).into_any()
+    }
+
+    /// K_uu (m × m).
+    #[getter(K_uu)]
+    fn stiffness_uu<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        matrix(py, &self.sys.stiffness.uu).into_any()
+    }
+
+    /// Each output's motion as y = G q + G_u u: G (outputs × n).
+    #[getter]
+    fn output_gains<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        let o = &self.sys.outputs;
+        let m = faer::Mat::from_fn(o.len(), self.sys.n(), |i, j| o[i].coordinate_gains[j]);
+        matrix(py, &m).into_any()
+    }
+
+    /// G_u (outputs × m): the inputs' share of each output's motion.
+    #[getter]
+    fn output_input_gains<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        let o = &self.sys.outputs;
+        let m = faer::Mat::from_fn(o.len(), self.sys.m(), |i, j| o[i].input_gains[j]);
+        matrix(py, &m).into_any()
+    }
+
     /// The coordinates' names, in the matrices' order.
     #[getter]
     fn coordinates(&self) -> Vec<String> {
