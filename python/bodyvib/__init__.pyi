@@ -154,6 +154,22 @@ class System:
     def K_qu(self) -> _Matrix:
         """Coupling to the inputs' displacements, n × m (N/m and its rotational forms)."""
     @property
+    def M_uu(self) -> _Matrix:
+        """The inputs' own mass terms, m × m (kg, kg·m²): with C_uu and K_uu and the ``*_qu``
+        blocks they give the force of the inputs on the body."""
+    @property
+    def C_uu(self) -> _Matrix:
+        """The inputs' own damping terms, m × m (N·s/m, N·m·s/rad)."""
+    @property
+    def K_uu(self) -> _Matrix:
+        """The inputs' own stiffness terms, m × m (N/m, N·m/rad)."""
+    @property
+    def output_gains(self) -> _Matrix:
+        """G in each output's motion y = G q + G_u u, outputs × n (output unit per coordinate unit)."""
+    @property
+    def output_input_gains(self) -> _Matrix:
+        """G_u in y = G q + G_u u, outputs × m: the inputs' share of each output's motion."""
+    @property
     def coordinates(self) -> list[str]:
         """The coordinates' names, in the matrices' order."""
     @property

@@ -1,0 +1,101 @@
+"""bodyvib on a Dask cluster (``pip install bodyvib[dask]``): a population
+sweep and the evaluation of many records split into tasks, each task a
+batch run in Rust on a worker.
+
+The rows are those of the single-process call whatever the partitioning:
+variant i draws its factors from its own stream of the seed, so the batch
+``start .. start + batch`` computes the same rows wherever it runs. A model
+travels to the workers pickled (its text, origin and the values set); one
+read from a file re-reads the files it attaches relative to its origin, so
+those must be visible to the workers. See docs/distributed.md.
+
+>>> from dask.distributed import Client, LocalCluster          # doctest: +SKIP
+>>> client = Client(LocalCluster(n_workers=2, threads_per_worker=1))  # doctest: +SKIP
+>>> df = bodyvib.distributed.sweep(client, model, {"k1z": (0.8, 1.2)}, 100_000)  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Iterable, List, Mapping, Optional, Tuple, Union
+
+import bodyvib
+
+__all__ = ["sweep", "evaluate_files"]
+
+#: Variants per task by default: about 0.1 s of work for a 7-coordinate
+#: model on one core, large enough that scheduling costs little.
+DEFAULT_BATCH = 10_000
+
+
+def _sweep_batch(model, vary, start, count, seed, points, threads):
+    return bodyvib.sweep(
+        model, vary, count, seed=seed, points=points, start=start, threads=threads, as_frame=True
+    )
+
+
+def sweep(
+    client: Any,
+    model: "bodyvib.Model",
+    vary: Mapping[str, Tuple[float, float]],
+    samples: int,
+    *,
+    seed: int = 0,
+    points: int = 200,
+    batch: int = DEFAULT_BATCH,
+    threads: Optional[int] = 1,
+):
+    """``bodyvib.sweep(model, vary, samples, seed=…, points=…)`` on the
+    cluster of ``client`` (a ``dask.distributed.Client``), in tasks of
+    ``batch`` variants, each run with ``threads`` threads on its worker
+    (1: the cluster's workers give the parallelism). Returns the same
+    pandas DataFrame as the single-process call, row for row.
+
+    Raises ``ValueError`` for a batch that is not a positive integer; a
+    task's error (a variant the model refuses, say) is raised here as the
+    single-process call raises it."""
+    import pandas as pd  # noqa: PLC0415
+
+    if not (isinstance(batch, int) and batch > 0):
+        raise ValueError(f"batch: {batch!r} is not a positive number of variants")
+    if not (isinstance(samples, int) and samples > 0):
+        raise ValueError("samples: ask for at least one variant")
+    shared = client.scatter(model, broadcast=True)
+    vary = dict(vary)
+    futures = [
+        client.submit(
+            _sweep_batch, shared, vary, start, min(batch, samples - start), seed, points, threads,
+            pure=False,
+        )
+        for start in range(0, samples, batch)
+    ]
+    frames = client.gather(futures)
+    return pd.concat(frames, ignore_index=True)
+
+
+def _evaluate_batch(paths, options):
+    return [bodyvib.evaluate_file(p, **options) for p in paths]
+
+
+def evaluate_files(
+    client: Any,
+    paths: Iterable[Union[str, "os.PathLike[str]"]],
+    *,
+    batch: int = 1,
+    **options: Any,
+) -> List["bodyvib.ExposureReport"]:
+    """``bodyvib.evaluate_file(path, **options)`` of every path on the
+    cluster of ``client``, ``batch`` files per task, in the order given.
+    The files must be readable by the workers (a shared file system or
+    object store mounted on each).
+
+    Raises the first failing file's error (``bodyvib.ExposureError``,
+    ``ValueError``), as the single-process loop would."""
+    if not (isinstance(batch, int) and batch > 0):
+        raise ValueError(f"batch: {batch!r} is not a positive number of files")
+    paths = [os.fspath(p) for p in paths]
+    futures = [
+        client.submit(_evaluate_batch, paths[i : i + batch], options, pure=False)
+        for i in range(0, len(paths), batch)
+    ]
+    return [r for part in client.gather(futures) for r in part]

@@ -1,0 +1,65 @@
+"""bodyvib.distributed on a LocalCluster of two worker processes: the
+rows equal the in-process call's, whatever the partitioning."""
+
+import numpy as np
+import pytest
+
+import bodyvib
+
+distributed = pytest.importorskip("dask.distributed")
+pd = pytest.importorskip("pandas")
+
+from bodyvib import distributed as bvd  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       dashboard_address=None)
+    with distributed.Client(cluster) as c:
+        yield c
+    cluster.close()
+
+
+VARY = {"k1z": (0.8, 1.2), "c1z": (0.7, 1.3), "m1": (0.9, 1.1)}
+
+
+def test_a_100000_variant_sweep_equals_the_in_process_sweep(client, seated7):
+    local = bodyvib.sweep(seated7, VARY, 100_000, seed=7)
+    # An uneven partition, so that batches end anywhere.
+    remote = bvd.sweep(client, seated7, VARY, 100_000, seed=7, batch=13_331)
+    assert remote.shape == local.shape == (100_000, 1 + 3 + 7 + 2)
+    pd.testing.assert_frame_equal(remote, local, check_exact=True)
+    assert (remote["variant"].to_numpy() == np.arange(100_000)).all()
+
+
+def test_a_model_with_values_set_travels_to_the_workers(client, seated7):
+    model = seated7.with_parameters(k1z=1.5e5)
+    remote = bvd.sweep(client, model, {"c1z": (0.9, 1.1)}, 50, batch=7)
+    local = bodyvib.sweep(model, {"c1z": (0.9, 1.1)}, 50)
+    pd.testing.assert_frame_equal(remote, local, check_exact=True)
+
+
+def test_fifty_records_evaluated_on_the_cluster(client, tmp_path):
+    fs = 200.0
+    rng = np.random.default_rng(5)
+    paths = []
+    for i in range(50):
+        t = np.arange(2000) / fs
+        z = rng.normal(0, 0.3 + 0.01 * i, t.size) + np.sin(2 * np.pi * (2 + 0.1 * i) * t)
+        x = rng.normal(0, 0.1, t.size)
+        path = tmp_path / f"r{i:02d}.csv"
+        np.savetxt(path, np.column_stack([t, x, z]), delimiter=",", header="t,x,z", comments="")
+        paths.append(path)
+    remote = bvd.evaluate_files(client, paths, batch=4, duration="4h")
+    assert len(remote) == 50
+    for path, r in zip(paths, remote):
+        one = bodyvib.evaluate_file(path, duration="4h")
+        assert r.data == one.data
+
+
+def test_errors_reach_the_caller(client, tmp_path):
+    with pytest.raises(ValueError, match="batch: 0 is not a positive number of variants"):
+        bvd.sweep(client, bodyvib.Model.load("seated7"), VARY, 10, batch=0)
+    with pytest.raises(bodyvib.ExposureError, match="missing.csv"):
+        bvd.evaluate_files(client, [tmp_path / "missing.csv"])

@@ -1,0 +1,74 @@
+"""Sweeps: the command line's rows, batches that partition the same rows,
+and the errors."""
+
+import io
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import bodyvib
+
+VARY = {"k1z": (0.8, 1.2), "c1z": (0.7, 1.3)}
+
+
+def cli():
+    """The bodyvib binary `cargo test` builds (BODYVIB_BIN overrides)."""
+    given = os.environ.get("BODYVIB_BIN")
+    if given:
+        return given
+    root = pathlib.Path(__file__).resolve().parents[2]
+    for profile in ("debug", "release"):
+        p = root / "target" / profile / "bodyvib"
+        if p.exists():
+            return str(p)
+    pytest.skip("no bodyvib binary built (cargo build, or set BODYVIB_BIN)")
+
+
+def test_sweep_rows_equal_the_command_line(seated7):
+    pd = pytest.importorskip("pandas")
+    out = subprocess.run(
+        [cli(), "sweep", "seated7", "--vary", "k1z=0.8..1.2", "--vary", "c1z=0.7..1.3",
+         "--samples", "40", "--seed", "11"],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    expected = pd.read_csv(io.StringIO(out))
+    got = bodyvib.sweep(seated7, VARY, 40, seed=11)
+    assert list(got.columns) == list(expected.columns)
+    # The CSV holds each number in its shortest exact form (ryu).
+    pd.testing.assert_frame_equal(got, expected, check_exact=True, check_dtype=False)
+
+
+def test_batches_partition_the_same_rows(seated7):
+    whole = bodyvib.sweep(seated7, VARY, 30, seed=2, as_frame=False)
+    parts = [bodyvib.sweep(seated7, VARY, n, seed=2, start=s, as_frame=False)
+             for s, n in ((0, 7), (7, 16), (23, 7))]
+    for name, column in whole.items():
+        np.testing.assert_array_equal(column, np.concatenate([p[name] for p in parts]))
+
+
+def test_all_stiffness_and_prefixed_names():
+    seat = bodyvib.Model.load("seated7-on-cushion")
+    got = bodyvib.sweep(seat, {"occupant.k1z": (0.9, 1.1)}, 5, as_frame=False)
+    assert "occupant.k1z" in got
+    every = bodyvib.sweep(bodyvib.Model.load("seated7"), {"all-stiffness": (0.9, 1.1)}, 3, as_frame=False)
+    assert {"k1z", "k1x"} <= set(every)
+
+
+def test_sweep_errors(seated7):
+    with pytest.raises(ValueError, match="vary: the model has no parameter `k9`"):
+        bodyvib.sweep(seated7, {"k9": (0.9, 1.1)}, 5)
+    with pytest.raises(ValueError, match="the factors must satisfy 0 < lo <= hi"):
+        bodyvib.sweep(seated7, {"k1z": (1.2, 0.8)}, 5)
+    with pytest.raises(ValueError, match="vary: k1z: expected a pair of factors"):
+        bodyvib.sweep(seated7, {"k1z": 1.1}, 5)
+    with pytest.raises(ValueError, match="samples: ask for at least one variant"):
+        bodyvib.sweep(seated7, VARY, 0)
+    with pytest.raises(ValueError, match="more than the 268435456 values one call returns"):
+        bodyvib.sweep(seated7, VARY, 10**9)
+    with pytest.raises(ValueError, match="threads: give 1 to"):
+        bodyvib.sweep(seated7, VARY, 5, threads=0)
+    with pytest.raises(ValueError, match="vary: parameter `k1z` is varied twice"):
+        bodyvib.sweep(seated7, {"k1z": (0.9, 1.1), "all-stiffness": (0.9, 1.1)}, 5)
