@@ -8,7 +8,10 @@ Cases (issue 7): 1 modes of seated7 from the file, 2 frequency responses at
 10 000 points, 3 a population sweep of 10 000 variants (one and two cores),
 4 one hour at 1 kHz through seated7-on-cushion, 5 ISO 2631-1 evaluation of
 a 1 h and a 24 h record against phonometry, with peak memory; (issue 15)
-6 a fit of 8 parameters of seated7 against scipy.optimize.least_squares.
+6 a fit of 8 parameters of seated7 against scipy.optimize.least_squares;
+(issue 16) 7 the Python package's System.frf against the Rust library's
+own time, 8 bodyvib.evaluate of a numpy array against phonometry in the
+same process (bench/python_cases.py).
 """
 import argparse
 import datetime
@@ -225,6 +228,28 @@ def main():
     # ~4 000 flops; 60 points an evaluation, as many evaluations as the run took.
     fit_bound = ours["total_evaluations"] * 60 * 4000 / PEAK_FLOPS
     rows.append(("6. fit of 8 parameters of `seated7` to apparent mass and two transmissibilities (magnitude and phase, 60 points each), 12 starts (bodyvib `fit`, whole process, analytic Jacobian; scipy: `least_squares` 'trf', bounded, finite differences, numpy responses, the same starts)", b, a, err, fit_bound / a))
+    # 7–8. The Python package (issue 16), in one Python process. 7: the
+    # binding's overhead on `System.frf` at 10 000 points against the Rust
+    # library's own time for the same call (case 2's `peer_cases frf`).
+    pycases = os.path.join(ROOT, "bench", "python_cases.py")
+    tp, tr = [], []
+    for _ in range(args.rounds):
+        rp = run_json([args.python, pycases, "frf", "seated7", "10000", "20"])
+        rr = run_json([CASES, "frf", "seated7", "10000", "20"])
+        tp += rp["ours"][1:]
+        tr += rr["times"][1:]
+    err = agree(rp["check"]["apparent_mass"], rr["check"]["apparent_mass"], 1e-12, "Python frf")
+    a, b = statistics.median(tp), statistics.median(tr)
+    rows.append(("7. Python `bodyvib.System.frf`, `seated7`, 10 000 points (peer: the Rust library's `frequency_response`, the same call without Python; the ratio is the binding's overhead, target ≥ 1/1.5)", b, a, err, frf_flops / PEAK_FLOPS / a))
+    # 8. `bodyvib.evaluate` of a one-hour 1 kHz numpy array against
+    # phonometry on the same array in the same process.
+    rp = run_json([args.python, pycases, "evaluate", str(3600 * args.hours), str(max(2, args.rounds // 2))])
+    c = rp["check"]
+    err = max(agree([c["ours"][0]], [c["peer"][0]], 2e-3, "Python a_w"),
+              agree(c["ours"][1:], c["peer"][1:], 5e-3, "Python VDV, MTVV"))
+    a, b = statistics.median(rp["ours"]), statistics.median(rp["peer"])
+    n = int(3600 * args.hours * 1000)
+    rows.append((f"8. Python `bodyvib.evaluate` of a {args.hours:g} h numpy array at 1 kHz (Wk, a_w, VDV, MTVV) against phonometry on the same array in the same process (target ≥ 20×)", b, a, err, n * 4 / CLOCK_HZ / a))
     write(args.out, rows)
 
 

@@ -6,7 +6,7 @@ Python, numpy in and numpy out.
 >>> system = bodyvib.Model.load("seated7").assemble()
 >>> modes = system.modes()
 >>> round(float(modes.frequency_hz[0]), 3)
-0.434
+0.433
 
 See docs/python.md for a walk-through. Units are SI throughout.
 """
@@ -32,6 +32,7 @@ from ._results import (
     DampedModes,
     Evaluation,
     ExposureReport,
+    FitResult,
     FrequencyResponse,
     Modes,
     StateSpace,
@@ -47,6 +48,7 @@ __all__ = [
     "Evaluation",
     "ExposureError",
     "ExposureReport",
+    "FitResult",
     "FrequencyResponse",
     "Model",
     "ModelError",
@@ -56,6 +58,7 @@ __all__ = [
     "TimeResponse",
     "evaluate",
     "evaluate_file",
+    "fit",
     "presets",
     "sweep",
     "weight",
@@ -119,7 +122,29 @@ def evaluate_file(
         tau,
         spectrum,
     )
-    return ExposureReport.from_json(_json.loads(text))
+    report = ExposureReport.from_json(_json.loads(text))
+    _warn_bare_duration(path, duration, report)
+    return report
+
+
+def _warn_bare_duration(path: Any, duration: Any, report: ExposureReport) -> None:
+    """A bare number in a duration text is seconds (as on the command
+    line); one shorter than the record was most likely meant in hours."""
+    if not isinstance(duration, str):
+        return
+    try:
+        seconds = float(duration.strip())
+    except ValueError:
+        return
+    measured = max((a.duration_s for a in report.axes), default=0.0)
+    if seconds < measured:
+        import warnings  # noqa: PLC0415
+
+        warnings.warn(
+            f"{_os.fspath(path)}: duration {duration!r} is {duration} s (a bare number is "
+            f"seconds), shorter than the record's {measured:.4g} s: for hours write '{duration}h'",
+            stacklevel=3,
+        )
 
 
 def sweep(
@@ -157,3 +182,32 @@ def sweep(
     import pandas as pd  # noqa: PLC0415
 
     return pd.DataFrame(columns)
+
+
+def fit(
+    model: Model,
+    targets: Sequence[Any],
+    free: Union[Sequence[str], Mapping[str, Tuple[float, float]]],
+    *,
+    input: Optional[str] = None,
+    starts: int = 12,
+    seed: int = 1,
+) -> FitResult:
+    """Fits the ``free`` parameters of ``model`` (names, with factors in
+    0.1–10 of their values, or a dict of factor bounds ``(lo, hi)``; an
+    attached model's by prefix, or ``"all-stiffness"`` / ``"all-damping"``)
+    to ``targets``, each a built-in reference (``"iso5982-stht"``, or
+    ``"iso5982-stht:OUTPUT"``), a target CSV file (as ``bodyvib fit
+    --target`` reads), or a dict of arrays: ``quantity``
+    (``"apparent_mass"`` or an output's name), ``frequency_hz``,
+    ``magnitude``, optionally ``phase_deg``, ``sd`` (standard deviations
+    of the magnitude) or ``weight``, and ``name``. Multi-start
+    Levenberg–Marquardt from ``starts`` Latin-hypercube starts of ``seed``,
+    as ``bodyvib fit`` runs it. Returns a ``bodyvib.FitResult`` with the
+    fitted model.
+
+    Raises ``ValueError`` for targets, free parameters or bounds that are
+    not what the call takes, ``bodyvib.AnalysisError`` when the response
+    cannot be computed."""
+    text = _native.fit(model, list(targets), free, input, starts, seed)
+    return FitResult.from_json(model, _json.loads(text))

@@ -14,6 +14,7 @@ import pandas as pd
 from ._results import DampedModes as DampedModes
 from ._results import Evaluation as Evaluation
 from ._results import ExposureReport as ExposureReport
+from ._results import FitResult as FitResult
 from ._results import FrequencyResponse as FrequencyResponse
 from ._results import Modes as Modes
 from ._results import StateSpace as StateSpace
@@ -28,6 +29,7 @@ __all__ = [
     "Evaluation",
     "ExposureError",
     "ExposureReport",
+    "FitResult",
     "FrequencyResponse",
     "Model",
     "ModelError",
@@ -37,6 +39,7 @@ __all__ = [
     "TimeResponse",
     "evaluate",
     "evaluate_file",
+    "fit",
     "presets",
     "sweep",
     "weight",
@@ -107,8 +110,13 @@ class Model:
         """The model file's TOML text, as written (values set from Python are not in it)."""
     @property
     def parameters(self) -> dict[str, float]:
-        """The parameters' values (SI) by name, in file order, with the values set by
-        ``with_parameters`` and those defined from them applied. Raises ModelError."""
+        """The values (SI) of this file's parameters by name, in file order, with those set
+        by ``with_parameters`` (and those defined from them) applied; an attached model's
+        appear by prefix once set. Raises ModelError."""
+    @property
+    def parameter_names(self) -> list[str]:
+        """Every name ``with_parameters``, ``sweep`` and ``fit`` take: this file's, then
+        each attached model's with its prefix (``occupant.k1z``)."""
     def with_parameters(self, **values: float) -> Model:
         """A new model with parameters set by name (SI); a parameter defined from
         another follows it. An attached model's by prefix: ``**{"occupant.k1z": 1.3e5}``.
@@ -295,3 +303,16 @@ def sweep(
     """Variants ``start .. start + samples`` of ``model``, each varied parameter times a
     uniform factor in ``(lo, hi)``: values (SI), natural frequencies ``f1_hz`` …, apparent-mass
     peak (Hz, kg). A DataFrame with pandas, else a dict of arrays. Raises ValueError, ModelError, AnalysisError."""
+def fit(
+    model: Model,
+    targets: Sequence[str | os.PathLike[str] | Mapping[str, Any]],
+    free: Sequence[str] | Mapping[str, tuple[float, float]],
+    *,
+    input: str | None = None,
+    starts: int = 12,
+    seed: int = 1,
+) -> FitResult:
+    """The ``free`` parameters (factor bounds, default 0.1–10) fitted to ``targets``:
+    reference names (``"iso5982-stht[:OUTPUT]"``), target CSV files, or dicts of arrays
+    (``quantity``, ``frequency_hz``, ``magnitude`` [, ``phase_deg``, ``sd`` | ``weight``,
+    ``name``]). Raises ValueError, AnalysisError, ModelError."""

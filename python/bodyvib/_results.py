@@ -6,7 +6,7 @@ fields (``_hz``, ``_rad_s``, ``_s``) or in a ``units`` mapping."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -18,6 +18,7 @@ __all__ = [
     "TimeResponse",
     "Evaluation",
     "ExposureReport",
+    "FitResult",
 ]
 
 
@@ -324,3 +325,49 @@ class ExposureReport:
         if name in data:
             return data[name]
         raise AttributeError(name)
+
+
+@dataclass(eq=False)
+class FitResult:
+    """A fit's report as ``bodyvib fit --format json`` gives it, and the
+    fitted model. ``parameters`` maps each free parameter to its fitted
+    value (SI); ``std_error`` and ``ci95`` (NaN where the fit cannot say),
+    ``correlation`` (free × free), ``cost``, ``residual_rms``,
+    ``converged``, per-target errors in ``targets`` and ``warnings``;
+    ``data`` holds the whole JSON document."""
+
+    model: Any
+    parameters: Dict[str, float]
+    std_error: Dict[str, float]
+    ci95: Dict[str, Tuple[float, float]]
+    correlation: np.ndarray
+    cost: float
+    residual_rms: float
+    converged: bool
+    targets: List[Dict[str, Any]]
+    warnings: List[str]
+    data: Dict[str, Any]
+
+    @classmethod
+    def from_json(cls, model: Any, d: Dict[str, Any]) -> "FitResult":
+        """From the JSON of `bodyvib fit --format json` and the model fitted."""
+        params = d["parameters"]
+        values = {p["name"]: p["value"] for p in params}
+        nan = float("nan")
+        return cls(
+            model=model.with_parameters(**values),
+            parameters=values,
+            std_error={p["name"]: _number(p.get("std_error")) for p in params},
+            ci95={
+                p["name"]: tuple(p["ci95"]) if p.get("ci95") else (nan, nan) for p in params
+            },
+            correlation=np.array(
+                [[_number(x) for x in row] for row in d.get("correlation", [])], dtype=float
+            ).reshape(len(params), len(params)) if params else np.zeros((0, 0)),
+            cost=_number(d["cost"]),
+            residual_rms=_number(d["residual_rms"]),
+            converged=bool(d["converged"]),
+            targets=list(d["targets"]),
+            warnings=list(d.get("warnings", [])),
+            data=d,
+        )

@@ -45,8 +45,14 @@ pub fn complex<'py>(py: Python<'py>, v: &[faer::c64]) -> Bound<'py, PyArray1<Com
 
 /// An instance of the result class `name` of `bodyvib._results`, built from
 /// keyword arguments.
-pub fn result<'py>(py: Python<'py>, name: &str, kw: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
-    py.import("bodyvib._results")?.getattr(name)?.call((), Some(kw))
+pub fn result<'py>(
+    py: Python<'py>,
+    name: &str,
+    kw: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyAny>> {
+    py.import("bodyvib._results")?
+        .getattr(name)?
+        .call((), Some(kw))
 }
 
 /// An optional value as a float (None: NaN), for arrays.

@@ -5,6 +5,7 @@
 //! cannot be read; `ValueError` for an argument that is not what the call
 //! takes. All but `ValueError` derive from `bodyvib.Error`.
 
+use bodyvib_core::fit::FitError;
 use bodyvib_core::sim::SimError;
 use bodyvib_core::sweep::SweepError;
 use bodyvib_core::{AnalysisError as CoreAnalysisError, ModelError as CoreModelError};
@@ -88,7 +89,6 @@ pub fn exposure(e: &CoreExposureError) -> PyErr {
         | E::Csv { .. }
         | E::Wav(_)
         | E::NotFinite { .. }
-        | E::UnknownColumn { .. }
         | E::NoTimeColumn { .. }
         | E::RateDisagrees { .. }
         | E::UnequalChannels
@@ -116,4 +116,18 @@ pub fn sweep(py: Python<'_>, e: &SweepError) -> PyErr {
 /// A `ValueError` with `message`.
 pub fn value(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
+}
+
+/// A fit's error, prefixed by the model's origin as on the command line:
+/// `bodyvib.AnalysisError` when the response cannot be computed, else
+/// `ValueError` (bounds, curves, too few points for the free parameters).
+pub fn fit(py: Python<'_>, origin: &str, e: &FitError) -> PyErr {
+    let message = format!("{origin}: {e}");
+    match e {
+        FitError::Sensitivity(_) => AnalysisError::new_err(message),
+        _ => {
+            let _ = py;
+            PyValueError::new_err(message)
+        }
+    }
 }

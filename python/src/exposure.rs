@@ -38,6 +38,14 @@ fn axis_of(text: &str) -> PyResult<Axis> {
     })
 }
 
+/// `x`, refused (`ValueError`) at its first sample that is not finite.
+fn finite(x: Vec<f64>) -> PyResult<Vec<f64>> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(k) => Err(errors::value(format!("x: sample {k} is not finite"))),
+        None => Ok(x),
+    }
+}
+
 fn json<T: serde::Serialize>(value: &T) -> PyResult<String> {
     serde_json::to_string(value).map_err(|e| errors::value(format!("cannot serialise: {e}")))
 }
@@ -59,10 +67,7 @@ pub fn weight<'py>(
     let w: Weighting = weighting
         .parse()
         .map_err(|e| errors::value(format!("weighting: {e}")))?;
-    let x = vector(x, "x")?;
-    if let Some(k) = x.iter().position(|v| !v.is_finite()) {
-        return Err(errors::value(format!("x: sample {k} is not finite")));
-    }
+    let x = finite(vector(x, "x")?)?;
     let out = py
         .detach(move || {
             let mut filter = w.digital(fs)?;
@@ -90,7 +95,7 @@ pub fn evaluate(
 ) -> PyResult<String> {
     let axis = axis_of(axis)?;
     let context = context_of(context)?;
-    let x = vector(x, "x")?;
+    let x = finite(vector(x, "x")?)?;
     let options = EvalOptions {
         tau_s: tau,
         spectrum,

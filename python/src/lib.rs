@@ -12,6 +12,7 @@
 mod arrays;
 mod errors;
 mod exposure;
+mod fit;
 mod frf;
 mod model;
 mod modes;
@@ -38,11 +39,15 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(exposure::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(exposure::evaluate_file, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::fit, m)?)?;
     Ok(())
 }
 
 /// The built-in models' names, each loadable with `Model.load(name)`.
 #[pyfunction]
 fn presets() -> Vec<&'static str> {
-    bodyvib_core::presets::PRESETS.iter().map(|p| p.name).collect()
+    bodyvib_core::presets::PRESETS
+        .iter()
+        .map(|p| p.name)
+        .collect()
 }

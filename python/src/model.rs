@@ -136,8 +136,10 @@ impl PyModel {
         self.model.text().to_string()
     }
 
-    /// Every parameter's value (SI), by name, in file order, with the values
-    /// set by `with_parameters` (and those defined from them) applied.
+    /// The value (SI) of each parameter of this file, by name, in file
+    /// order, with the values set by `with_parameters` (and those defined
+    /// from them) applied; an attached model's parameters appear here by
+    /// prefix once set (see `parameter_names` for every name that can be).
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let values = self.values(py)?;
@@ -171,10 +173,21 @@ impl PyModel {
         self.with_set(py, &pairs)
     }
 
+    /// Every parameter name `with_parameters`, `sweep` and `fit` take: this
+    /// file's, then each attached model's with its prefix (`occupant.k1z`).
+    #[getter]
+    fn parameter_names(&self) -> Vec<String> {
+        self.model.parameter_names()
+    }
+
     /// The generalized coordinates' names.
     #[getter]
     fn coordinates(&self) -> Vec<String> {
-        self.model.coordinates.iter().map(|c| c.name.clone()).collect()
+        self.model
+            .coordinates
+            .iter()
+            .map(|c| c.name.clone())
+            .collect()
     }
 
     /// Assembles the equations of motion (Lagrange's equations of the
@@ -199,11 +212,15 @@ impl PyModel {
     /// Pickled as its text, origin and the values set.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Py<PyAny>)> {
         let restore = py.import("bodyvib._native")?.getattr("_model_from_state")?;
-        let args = (
-            self.model.text().to_string(),
-            self.model.origin.clone(),
-            self.set.clone(),
-        );
+        // A relative path is made absolute, so that a worker in another
+        // folder finds the files the model attaches.
+        let origin = &self.model.origin;
+        let path = std::path::Path::new(origin);
+        let origin = match std::path::absolute(path) {
+            Ok(p) if path.is_relative() && path.is_file() => p.display().to_string(),
+            _ => origin.clone(),
+        };
+        let args = (self.model.text().to_string(), origin, self.set.clone());
         Ok((restore, args.into_pyobject(py)?.into_any().unbind()))
     }
 }

@@ -18,8 +18,14 @@ pub fn undamped<'py>(py: Python<'py>, sys: &std::sync::Arc<System>) -> PyResult<
     let kw = PyDict::new(py);
     let names: Vec<String> = sys.coordinates.iter().map(|c| c.name.clone()).collect();
     let inputs: Vec<String> = sys.inputs.iter().map(|u| u.name.clone()).collect();
-    kw.set_item("frequency_hz", floats(py, m.modes.iter().map(|x| x.frequency_hz).collect()))?;
-    kw.set_item("omega_rad_s", floats(py, m.modes.iter().map(|x| x.omega_rad_s).collect()))?;
+    kw.set_item(
+        "frequency_hz",
+        floats(py, m.modes.iter().map(|x| x.frequency_hz).collect()),
+    )?;
+    kw.set_item(
+        "omega_rad_s",
+        floats(py, m.modes.iter().map(|x| x.omega_rad_s).collect()),
+    )?;
     kw.set_item(
         "kind",
         m.modes.iter().map(|x| x.kind.name()).collect::<Vec<_>>(),
@@ -100,7 +106,10 @@ pub fn damped<'py>(py: Python<'py>, sys: &std::sync::Arc<System>) -> PyResult<Bo
     kw.set_item("damping_ratio", floats(py, zeta))?;
     kw.set_item(
         "unstable",
-        d.modes.iter().map(DampedMode::is_unstable).collect::<Vec<_>>(),
+        d.modes
+            .iter()
+            .map(DampedMode::is_unstable)
+            .collect::<Vec<_>>(),
     )?;
     kw.set_item("residual", d.residual)?;
     result(py, "DampedModes", &kw)

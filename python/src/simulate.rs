@@ -68,6 +68,14 @@ pub fn simulate<'py>(
             (None, None) => InputKind::Acceleration,
         };
         let x = vector(&v, &format!("inputs[{name:?}]"))?;
+        if x.is_empty() {
+            return Err(errors::value(format!("inputs[{name:?}]: no samples")));
+        }
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return Err(errors::value(format!(
+                "inputs[{name:?}]: sample {k} is not finite"
+            )));
+        }
         records.push((name, kind, x));
     }
     if let Some(d) = by_name {

@@ -19,26 +19,39 @@ use crate::model::PyModel;
 pub const MAX_VALUES: usize = 1 << 28;
 
 /// The parameters `name` names: one by name (an attached model's by its
-/// prefix), or every stiffness or damping parameter.
-fn named(model: &mut bodyvib_core::Model, name: &str) -> PyResult<Vec<usize>> {
+/// prefix), or every stiffness or damping parameter; `what` (`vary`,
+/// `free`) begins the messages.
+pub fn named(model: &mut bodyvib_core::Model, what: &str, name: &str) -> PyResult<Vec<usize>> {
     let params = match name {
         "all-stiffness" => parameters_of(model, false),
         "all-damping" => parameters_of(model, true),
         n => vec![model.lift_parameter(n).map_err(|e| match e {
             LiftError::Unknown { available, .. } => errors::value(format!(
-                "vary: the model has no parameter `{n}` (parameters: {})",
+                "{what}: the model has no parameter `{n}` (parameters: {})",
                 available.join(", ")
             )),
-            e => errors::value(format!("vary: {n}: {e}")),
+            e => errors::value(format!("{what}: {n}: {e}")),
         })?],
     };
     if params.is_empty() {
         return Err(errors::value(format!(
-            "vary: {name}: no parameter of the model is a {}",
-            if name.contains("damp") { "damping" } else { "stiffness" }
+            "{what}: {name}: no parameter of the model is a {}",
+            if name.contains("damp") {
+                "damping"
+            } else {
+                "stiffness"
+            }
         )));
     }
     Ok(params)
+}
+
+/// A pair of numbers: a tuple, a list or an array of two.
+pub fn pair(v: &Bound<'_, PyAny>) -> Option<(f64, f64)> {
+    match v.extract::<Vec<f64>>().ok()?.as_slice() {
+        [a, b] => Some((*a, *b)),
+        _ => None,
+    }
 }
 
 /// Variants `start .. start + samples` of `model`, as a dict of columns
@@ -62,10 +75,10 @@ pub fn sweep<'py>(
         let name: String = k
             .extract()
             .map_err(|_| errors::value("vary: the keys must be parameter names"))?;
-        let (lo, hi): (f64, f64) = v.extract().map_err(|_| {
+        let (lo, hi) = pair(&v).ok_or_else(|| {
             errors::value(format!("vary: {name}: expected a pair of factors (lo, hi)"))
         })?;
-        for parameter in named(&mut m, &name)? {
+        for parameter in named(&mut m, "vary", &name)? {
             if varied.iter().any(|w| w.parameter == parameter) {
                 return Err(errors::value(format!(
                     "vary: parameter `{}` is varied twice",
@@ -79,9 +92,12 @@ pub fn sweep<'py>(
         return Err(errors::value("samples: ask for at least one variant"));
     }
     if start.checked_add(samples).is_none() {
-        return Err(errors::value("start + samples: beyond the variants' numbering"));
+        return Err(errors::value(
+            "start + samples: beyond the variants' numbering",
+        ));
     }
-    let f = grid(0.3, 20.0, points, Spacing::Log).map_err(|e| errors::value(format!("points: {e}")))?;
+    let f =
+        grid(0.3, 20.0, points, Spacing::Log).map_err(|e| errors::value(format!("points: {e}")))?;
     let base = model.get().system(py)?;
     let n_modes = py
         .detach(|| bodyvib_core::modal::undamped_modes(&base))

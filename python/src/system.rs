@@ -126,13 +126,21 @@ impl PySystem {
     /// The coordinates' names, in the matrices' order.
     #[getter]
     fn coordinates(&self) -> Vec<String> {
-        self.sys.coordinates.iter().map(|c| c.name.clone()).collect()
+        self.sys
+            .coordinates
+            .iter()
+            .map(|c| c.name.clone())
+            .collect()
     }
 
     /// The coordinates' units (`m`, `rad`).
     #[getter]
     fn coordinate_units(&self) -> Vec<String> {
-        self.sys.coordinates.iter().map(|c| c.unit.clone()).collect()
+        self.sys
+            .coordinates
+            .iter()
+            .map(|c| c.unit.clone())
+            .collect()
     }
 
     /// The inputs' names (base motions), in the columns' order of `*_qu`.
@@ -202,7 +210,8 @@ impl PySystem {
     /// python-control.
     #[pyo3(signature = (coordinates = false))]
     fn to_control<'py>(&self, py: Python<'py>, coordinates: bool) -> PyResult<Bound<'py, PyAny>> {
-        self.state_space(py, coordinates)?.call_method0("to_control")
+        self.state_space(py, coordinates)?
+            .call_method0("to_control")
     }
 
     /// Undamped modes: K φ = ω² M φ, shapes mass-normalised (φᵀ M φ = 1).

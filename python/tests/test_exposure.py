@@ -106,6 +106,8 @@ def test_exposure_errors(tmp_path):
         bodyvib.weight(x, 1000.0, "Wz")
     with pytest.raises(ValueError, match="x: sample 3 is not finite"):
         bodyvib.weight(np.array([0.0, 0.0, 0.0, np.inf]), 1000.0, "Wk")
+    with pytest.raises(ValueError, match="x: sample 1 is not finite"):
+        bodyvib.evaluate(np.array([0.0, np.nan]), 1000.0)
     with pytest.raises(bodyvib.ExposureError, match="missing.csv: "):
         bodyvib.evaluate_file(tmp_path / "missing.csv")
     bad = tmp_path / "bad.csv"
@@ -114,3 +116,16 @@ def test_exposure_errors(tmp_path):
         bodyvib.evaluate_file(bad)
     with pytest.raises(ValueError, match="duration: "):
         bodyvib.evaluate_file(bad, duration="two hours")
+    good = tmp_path / "good.csv"
+    good.write_text("t,z\n" + "".join(f"{k / 100},{(-1) ** k}\n" for k in range(1000)))
+    with pytest.raises(ValueError, match="no column `az`"):
+        bodyvib.evaluate_file(good, columns=["z=az"])
+
+
+def test_a_bare_number_shorter_than_the_record_warns(tmp_path):
+    path = tmp_path / "r.csv"
+    t = np.arange(20_000) / 1000.0
+    np.savetxt(path, np.column_stack([t, np.sin(2 * np.pi * 4 * t)]), delimiter=",", header="t,z", comments="")
+    with pytest.warns(UserWarning, match=r"duration '8' is 8 s \(a bare number is seconds\), shorter than the record's 20 s"):
+        report = bodyvib.evaluate_file(path, duration="8")
+    assert report.exposure_s == 8.0

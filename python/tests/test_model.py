@@ -43,6 +43,18 @@ def test_with_parameters_of_an_attached_model_by_prefix():
     assert not np.allclose(changed.assemble().K, seat.assemble().K)
 
 
+def test_parameter_names_include_the_attached_models():
+    seat = bodyvib.Model.load("seated7-on-cushion")
+    names = seat.parameter_names
+    assert names[:3] == list(seat.parameters)[:3]
+    assert "occupant.k1z" in names and "occupant.k1z" not in seat.parameters
+
+
+def test_a_missing_path_says_so(tmp_path):
+    with pytest.raises(bodyvib.ModelError, match=r"missing.toml: cannot read the file: no such file$"):
+        bodyvib.Model.load(tmp_path / "missing.toml")
+
+
 def test_unknown_parameter_is_a_value_error(seated7):
     with pytest.raises(ValueError, match=r"the model has no parameter `k9` \(parameters: m1, "):
         seated7.with_parameters(k9=1.0)

@@ -27,6 +27,21 @@ def test_models_and_systems_pickle(seated7):
     assert roundtrip(prefixed).parameters["occupant.k1z"] == 1.3e5
 
 
+def test_a_model_from_a_relative_path_pickles_with_its_path_made_absolute(tmp_path, monkeypatch):
+    # A seat file that attaches a file beside it: found again from elsewhere.
+    (tmp_path / "occupant.toml").write_text(bodyvib.Model.load("seated7").text)
+    host = bodyvib.Model.load("seated7-on-cushion").text.replace('model = "seated7"', 'model = "occupant.toml"')
+    assert 'model = "occupant.toml"' in host
+    (tmp_path / "seat.toml").write_text(host)
+    monkeypatch.chdir(tmp_path)
+    model = bodyvib.Model.load("seat.toml")
+    data = pickle.dumps(model)
+    monkeypatch.chdir(tmp_path.parent)
+    again = pickle.loads(data)
+    assert again.origin == str(tmp_path / "seat.toml")
+    np.testing.assert_array_equal(again.assemble().K, model.assemble().K)
+
+
 def test_results_pickle(system, tmp_path):
     f = np.geomspace(0.5, 20, 50)
     x = np.sin(2 * np.pi * 4 * np.arange(3000) / 1000.0)

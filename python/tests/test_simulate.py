@@ -73,6 +73,10 @@ def test_simulate_errors(system):
         system.simulate(1000.0, {"seat": a}, kind={"floor": "velocity"})
     with pytest.raises(ValueError, match="expected an array of numbers"):
         system.simulate(1000.0, {"seat": ["a", "b"]})
+    with pytest.raises(ValueError, match=r'inputs\["seat"\]: no samples'):
+        system.simulate(1000.0, {"seat": []})
+    with pytest.raises(ValueError, match=r'inputs\["seat"\]: sample 2 is not finite'):
+        system.simulate(1000.0, {"seat": [0.0, 0.0, np.nan, 0.0]})
 
 
 def test_two_inputs_of_unequal_length_are_refused():

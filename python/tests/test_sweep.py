@@ -57,6 +57,14 @@ def test_all_stiffness_and_prefixed_names():
     assert {"k1z", "k1x"} <= set(every)
 
 
+def test_factors_as_a_list_or_an_array(seated7):
+    a = bodyvib.sweep(seated7, {"k1z": (0.8, 1.2)}, 4, as_frame=False)
+    b = bodyvib.sweep(seated7, {"k1z": [0.8, 1.2]}, 4, as_frame=False)
+    c = bodyvib.sweep(seated7, {"k1z": np.array([0.8, 1.2])}, 4, as_frame=False)
+    np.testing.assert_array_equal(a["k1z"], b["k1z"])
+    np.testing.assert_array_equal(a["k1z"], c["k1z"])
+
+
 def test_sweep_errors(seated7):
     with pytest.raises(ValueError, match="vary: the model has no parameter `k9`"):
         bodyvib.sweep(seated7, {"k9": (0.9, 1.1)}, 5)

@@ -68,6 +68,7 @@ impl Model {
                     format!("{bytes} bytes, more than the {limit} a model file may have")
                 }
                 ReadError::Io { reason, .. } => reason,
+                ReadError::NotFound(_) => "no such file".into(),
                 e => e.to_string(),
             };
             ModelError::new(&origin, ModelErrorKind::Io(reason))

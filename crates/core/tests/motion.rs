@@ -433,9 +433,7 @@ fn simulate_with_takes_displacement_and_velocity_records() {
     let (r, c2) = (w / wn, (2.0 * zeta * w / wn).powi(2));
     let t_closed = ((1.0 + c2) / ((1.0 - r * r).powi(2) + c2)).sqrt();
     let n = 10_000;
-    let u: Vec<f64> = (0..n)
-        .map(|k| amp * (w * k as f64 / fs).sin())
-        .collect();
+    let u: Vec<f64> = (0..n).map(|k| amp * (w * k as f64 / fs).sin()).collect();
     let v: Vec<f64> = (0..n)
         .map(|k| amp * w * (w * k as f64 / fs).cos())
         .collect();
@@ -458,7 +456,10 @@ fn simulate_with_takes_displacement_and_velocity_records() {
     let tail = |z: &[f64]| z[n - 2000..].iter().fold(0.0f64, |a, x| a.max(x.abs()));
     for z in [&by_u, &by_v] {
         let ratio = tail(z) / amp;
-        assert!((ratio / t_closed - 1.0).abs() < 2e-3, "{ratio} vs {t_closed}");
+        assert!(
+            (ratio / t_closed - 1.0).abs() < 2e-3,
+            "{ratio} vs {t_closed}"
+        );
     }
     let gap = by_u[n - 2000..]
         .iter()

@@ -5,7 +5,7 @@ use anyhow::{Result, anyhow, bail};
 use bodyvib_core::System;
 use bodyvib_core::fit::Quantity;
 use bodyvib_core::fit::report::{Target, system_errors};
-use bodyvib_core::fit::target::reference_curve;
+use bodyvib_core::fit::target::{head_vertical, reference_curve};
 use bodyvib_core::frf::Excitation;
 use bodyvib_core::reference::{REFERENCES, reference};
 
@@ -48,15 +48,6 @@ pub fn required(spec: &str, flag: &str, outputs: &[String]) -> Result<Target> {
             known.join(", ")
         )
     })
-}
-
-/// The one output called `head_vertical`, of the model or an attachment.
-fn head_vertical(outputs: &[String]) -> Option<String> {
-    let found: Vec<&String> = outputs
-        .iter()
-        .filter(|o| *o == "head_vertical" || o.ends_with(".head_vertical"))
-        .collect();
-    (found.len() == 1).then(|| found[0].clone())
 }
 
 /// How far `sys` is from each target: (target, column, points, lowest and

@@ -24,6 +24,26 @@ pub fn third_octaves_hz() -> Vec<f64> {
     (-3..=13).map(|n| 10f64.powf(f64::from(n) / 10.0)).collect()
 }
 
+/// The one output called `head_vertical`, of the model or of an attached
+/// model (`PREFIX.head_vertical`): where a seat-to-head reference is
+/// compared when no output is named. `None` when there is none or more
+/// than one.
+///
+/// # Example
+/// ```
+/// use bodyvib_core::fit::target::head_vertical;
+/// let outputs = ["seat_travel".to_string(), "occupant.head_vertical".to_string()];
+/// assert_eq!(head_vertical(&outputs).as_deref(), Some("occupant.head_vertical"));
+/// assert_eq!(head_vertical(&outputs[..1]), None);
+/// ```
+pub fn head_vertical(outputs: &[String]) -> Option<String> {
+    let found: Vec<&String> = outputs
+        .iter()
+        .filter(|o| *o == "head_vertical" || o.ends_with(".head_vertical"))
+        .collect();
+    (found.len() == 1).then(|| found[0].clone())
+}
+
 /// Why a target could not be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TargetError {
