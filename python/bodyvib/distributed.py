@@ -60,7 +60,10 @@ def sweep(
         raise ValueError(f"batch: {batch!r} is not a positive number of variants")
     if not (isinstance(samples, int) and samples > 0):
         raise ValueError("samples: ask for at least one variant")
-    shared = client.scatter(model, broadcast=True)
+    # A key of its own (hash=False): a key shared with an earlier call's
+    # scatter of the same model is released when that call's future is,
+    # and the tasks of this one would lose their input.
+    shared = client.scatter(model, broadcast=True, hash=False)
     vary = dict(vary)
     futures = [
         client.submit(

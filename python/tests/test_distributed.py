@@ -33,6 +33,13 @@ def test_a_100000_variant_sweep_equals_the_in_process_sweep(client, seated7):
     assert (remote["variant"].to_numpy() == np.arange(100_000)).all()
 
 
+def test_calls_in_a_row_share_no_inputs(client, seated7):
+    # Each call scatters the model under a key of its own: one call's
+    # release of it does not cancel the next call's tasks.
+    for _ in range(3):
+        assert len(bvd.sweep(client, seated7, VARY, 2_000, batch=500)) == 2_000
+
+
 def test_a_model_with_values_set_travels_to_the_workers(client, seated7):
     model = seated7.with_parameters(k1z=1.5e5)
     remote = bvd.sweep(client, model, {"c1z": (0.9, 1.1)}, 50, batch=7)
