@@ -23,6 +23,21 @@ pub fn vector(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
     Ok(a.as_array().iter().copied().collect())
 }
 
+/// A 1-D float array from any array-like, borrowed when it already is a
+/// contiguous float64 array (else converted once): for the long records of
+/// `weight` and `evaluate`, which read it with the GIL released, as numpy's
+/// own functions do. Another Python thread writing into the same array
+/// meanwhile races with the read, as it would with numpy's.
+pub fn borrowed<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    let a = np
+        .call_method1("ascontiguousarray", (obj, np.getattr("float64")?))
+        .map_err(|_| errors::value(format!("{what}: expected an array of numbers")))?;
+    a.extract()
+        .map_err(|_| errors::value(format!("{what}: expected a one-dimensional array")))
+}
+
 /// A matrix as a 2-D float array.
 pub fn matrix<'py>(py: Python<'py>, m: &Mat<f64>) -> Bound<'py, PyArray2<f64>> {
     Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py)

@@ -14,7 +14,7 @@ use bodyvib_exposure::record::{ReadOptions, open, parse_duration};
 use bodyvib_exposure::signal::{Axis, evaluate_signal_with};
 use pyo3::prelude::*;
 
-use crate::arrays::{floats, vector};
+use crate::arrays::{borrowed, floats};
 use crate::errors;
 
 fn context_of(text: &str) -> PyResult<Context> {
@@ -38,11 +38,11 @@ fn axis_of(text: &str) -> PyResult<Axis> {
     })
 }
 
-/// `x`, refused (`ValueError`) at its first sample that is not finite.
-fn finite(x: Vec<f64>) -> PyResult<Vec<f64>> {
+/// `x` refused (`ValueError`) at its first sample that is not finite.
+fn finite(x: &[f64]) -> PyResult<()> {
     match x.iter().position(|v| !v.is_finite()) {
         Some(k) => Err(errors::value(format!("x: sample {k} is not finite"))),
-        None => Ok(x),
+        None => Ok(()),
     }
 }
 
@@ -67,16 +67,16 @@ pub fn weight<'py>(
     let w: Weighting = weighting
         .parse()
         .map_err(|e| errors::value(format!("weighting: {e}")))?;
-    let x = finite(vector(x, "x")?)?;
-    let out = py
-        .detach(move || {
-            let mut filter = w.digital(fs)?;
-            let mut out = Vec::with_capacity(x.len());
-            filter.process(&x, &mut out);
-            filter.finish(&mut out);
-            Ok(out)
-        })
-        .map_err(|e: bodyvib_exposure::ExposureError| errors::exposure(&e))?;
+    let x = borrowed(x, "x")?;
+    let x = x.as_slice()?;
+    let out = py.detach(|| {
+        finite(x)?;
+        let mut filter = w.digital(fs).map_err(|e| errors::exposure(&e))?;
+        let mut out = Vec::with_capacity(x.len());
+        filter.process(x, &mut out);
+        filter.finish(&mut out);
+        Ok::<_, PyErr>(out)
+    })?;
     Ok(floats(py, out).into_any())
 }
 
@@ -95,15 +95,22 @@ pub fn evaluate(
 ) -> PyResult<String> {
     let axis = axis_of(axis)?;
     let context = context_of(context)?;
-    let x = finite(vector(x, "x")?)?;
+    let x = borrowed(x, "x")?;
+    let x = x.as_slice()?;
     let options = EvalOptions {
         tau_s: tau,
         spectrum,
         ..EvalOptions::default()
     };
     let r = py
-        .detach(move || evaluate_signal_with(fs, &x, axis, context, &options))
-        .map_err(|e| errors::exposure(&e))?;
+        .detach(|| evaluate_signal_with(fs, x, axis, context, &options))
+        .map_err(|e| match e {
+            // The samples are an argument here, not a file's contents.
+            bodyvib_exposure::ExposureError::NotFinite { sample, .. } => {
+                errors::value(format!("x: sample {sample} is not finite"))
+            }
+            e => errors::exposure(&e),
+        })?;
     json(&r)
 }
 

@@ -282,22 +282,19 @@ pub fn fit(
     if free.is_empty() {
         return Err(errors::value("free: name at least one parameter"));
     }
-    let excitation = match input {
-        Some("all") if sys.input_index("all").is_none() => Excitation::All,
-        Some(name) if sys.input_index(name).is_none() => {
-            return Err(errors::value(format!(
-                "input: the model has no input `{name}` (inputs: {}, or all)",
-                sys.inputs
-                    .iter()
-                    .map(|u| u.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )));
-        }
-        Some(name) => Excitation::Input(name.to_string()),
-        None if sys.m() == 1 => Excitation::Input(sys.inputs[0].name.clone()),
-        None => Excitation::All,
-    };
+    let excitation = Excitation::choose(&sys, input);
+    if let Excitation::Input(name) = &excitation
+        && sys.input_index(name).is_none()
+    {
+        return Err(errors::value(format!(
+            "input: the model has no input `{name}` (inputs: {}, or all)",
+            sys.inputs
+                .iter()
+                .map(|u| u.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
     let mut all = Vec::new();
     for (k, t) in targets.iter().enumerate() {
         if let Ok(d) = t.cast::<PyDict>() {

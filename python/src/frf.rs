@@ -16,12 +16,7 @@ pub fn frf<'py>(
     input: Option<&str>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let f = vector(frequencies_hz, "frequencies_hz")?;
-    let excitation = match input {
-        Some("all") => Excitation::All,
-        Some(name) => Excitation::Input(name.to_string()),
-        None if sys.m() == 1 => Excitation::Input(sys.inputs[0].name.clone()),
-        None => Excitation::All,
-    };
+    let excitation = Excitation::choose(sys, input);
     let s = sys.clone();
     let r = py
         .detach(move || frequency_response(&s, &excitation, &f))

@@ -46,20 +46,19 @@ pub fn run(args: &FitArgs) -> Result<()> {
             free.push(Free { name, lower, upper });
         }
     }
-    let excitation = match args.input.as_deref() {
-        Some("all") if sys.input_index("all").is_none() => Excitation::All,
-        Some(name) if sys.input_index(name).is_none() => bail!(
+    let excitation = Excitation::choose(&sys, args.input.as_deref());
+    if let Excitation::Input(name) = &excitation
+        && sys.input_index(name).is_none()
+    {
+        bail!(
             "--input {name}: the model has no input `{name}` (inputs: {}, or all)",
             sys.inputs
                 .iter()
                 .map(|u| u.name.as_str())
                 .collect::<Vec<_>>()
                 .join(", ")
-        ),
-        Some(name) => Excitation::Input(name.to_string()),
-        None if sys.m() == 1 => Excitation::Input(sys.inputs[0].name.clone()),
-        None => Excitation::All,
-    };
+        );
+    }
     let outputs: Vec<String> = sys.outputs.iter().map(|o| o.name.clone()).collect();
     let mut targets = Vec::new();
     for spec in &args.target {

@@ -28,13 +28,7 @@ pub fn run(args: &FrfArgs) -> Result<()> {
             in_model(&args.model, grid(args.from, args.to, args.points, spacing))?
         }
     };
-    let excitation = match args.input.as_deref() {
-        // A model's own input called `all` comes first.
-        Some("all") if sys.input_index("all").is_none() => Excitation::All,
-        Some(name) => Excitation::Input(name.to_string()),
-        None if sys.m() == 1 => Excitation::Input(sys.inputs[0].name.clone()),
-        None => Excitation::All,
-    };
+    let excitation = Excitation::choose(&sys, args.input.as_deref());
     let r = in_model(
         &args.model,
         frequency_response(&sys, &excitation, &frequencies),

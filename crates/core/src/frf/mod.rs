@@ -42,6 +42,32 @@ pub enum Excitation {
     All,
 }
 
+impl Excitation {
+    /// The excitation a name chooses, as every command's `--input` does:
+    /// `all` moves every input together (unless the model has an input
+    /// called `all`), another name that input alone; without a name, the
+    /// model's only input, or all of them. A name is not checked here:
+    /// the analysis refuses one the model does not have
+    /// ([`AnalysisError::UnknownInput`]).
+    ///
+    /// # Example
+    /// ```
+    /// use bodyvib_core::frf::Excitation;
+    /// let sys = bodyvib_core::presets::load("seated-upright")?.assemble()?;
+    /// assert_eq!(Excitation::choose(&sys, None), Excitation::All);
+    /// assert_eq!(Excitation::choose(&sys, Some("seat")), Excitation::Input("seat".into()));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn choose(sys: &System, name: Option<&str>) -> Excitation {
+        match name {
+            Some("all") if sys.input_index("all").is_none() => Excitation::All,
+            Some(name) => Excitation::Input(name.to_string()),
+            None if sys.m() == 1 => Excitation::Input(sys.inputs[0].name.clone()),
+            None => Excitation::All,
+        }
+    }
+}
+
 /// One output's transmissibility over the frequencies.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OutputResponse {
