@@ -243,7 +243,7 @@ def main():
     rows.append(("7. Python `bodyvib.System.frf`, `seated7`, 10 000 points (peer: the Rust library's `frequency_response`, the same call without Python; the ratio is the binding's overhead, target ≥ 1/1.5)", b, a, err, frf_flops / PEAK_FLOPS / a))
     # 8. `bodyvib.evaluate` of a one-hour 1 kHz numpy array against
     # phonometry on the same array in the same process.
-    rp = run_json([args.python, pycases, "evaluate", str(3600 * args.hours), str(max(2, args.rounds // 2))])
+    rp = run_json([args.python, pycases, "evaluate", str(3600 * args.hours), str(args.rounds)])
     c = rp["check"]
     err = max(agree([c["ours"][0]], [c["peer"][0]], 2e-3, "Python a_w"),
               agree(c["ours"][1:], c["peer"][1:], 5e-3, "Python VDV, MTVV"))

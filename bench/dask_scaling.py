@@ -29,14 +29,18 @@ def timed(f, repeat=3):
 
 
 def main():
-    from dask.distributed import Client, LocalCluster
-
     ap = argparse.ArgumentParser()
     ap.add_argument("--variants", type=int, default=200_000)
     ap.add_argument("--records", type=int, default=200)
     args = ap.parse_args()
     model = bodyvib.Model.load("seated7")
-    tmp = tempfile.mkdtemp()
+    with tempfile.TemporaryDirectory() as tmp:
+        run(args, model, tmp)
+
+
+def run(args, model, tmp):
+    from dask.distributed import Client, LocalCluster
+
     rng = np.random.default_rng(1)
     paths = []
     for i in range(args.records):

@@ -239,7 +239,7 @@ def evaluate(
 ) -> Evaluation:
     """ISO 2631-1 evaluation of ``x`` (m/s², rad/s² for rx, ry, rz) at ``fs`` Hz as ``axis``
     of ``context``: a_w, VDV, MSDV, MTVV over ``tau`` s, crest factor, and one-third-octave
-    bands if ``spectrum``. Raises ValueError (arguments, no samples), ExposureError (NaN, inf)."""
+    bands if ``spectrum``. Raises ValueError (arguments, no samples, a sample not finite), ExposureError (values too large)."""
 
 def evaluate_file(
     path: str | os.PathLike[str],

@@ -327,6 +327,14 @@ class ExposureReport:
         raise AttributeError(name)
 
 
+def _correlation(rows: List[List[Any]], p: int) -> np.ndarray:
+    # Empty when the fit cannot say (as many residuals as free parameters,
+    # or a parameter the targets do not depend on): NaN, not a failure.
+    if not rows:
+        return np.full((p, p), np.nan)
+    return np.array([[_number(x) for x in row] for row in rows], dtype=float)
+
+
 @dataclass(eq=False)
 class FitResult:
     """A fit's report as ``bodyvib fit --format json`` gives it, and the
@@ -361,9 +369,7 @@ class FitResult:
             ci95={
                 p["name"]: tuple(p["ci95"]) if p.get("ci95") else (nan, nan) for p in params
             },
-            correlation=np.array(
-                [[_number(x) for x in row] for row in d.get("correlation", [])], dtype=float
-            ).reshape(len(params), len(params)) if params else np.zeros((0, 0)),
+            correlation=_correlation(d.get("correlation") or [], len(params)),
             cost=_number(d["cost"]),
             residual_rms=_number(d["residual_rms"]),
             converged=bool(d["converged"]),

@@ -16,6 +16,7 @@ those must be visible to the workers. See docs/distributed.md.
 
 from __future__ import annotations
 
+import operator
 import os
 from typing import Any, Iterable, List, Mapping, Optional, Tuple, Union
 
@@ -27,11 +28,26 @@ __all__ = ["sweep", "evaluate_files"]
 #: model on one core, large enough that scheduling costs little.
 DEFAULT_BATCH = 10_000
 
+#: The most values (variants × columns) one sweep gathers, as one
+#: ``bodyvib.sweep`` returns (2 GiB of float64).
+MAX_VALUES = 1 << 28
+
 
 def _sweep_batch(model, vary, start, count, seed, points, threads):
     return bodyvib.sweep(
         model, vary, count, seed=seed, points=points, start=start, threads=threads, as_frame=True
     )
+
+
+def _count(value: Any, what: str) -> int:
+    """A positive whole number (a numpy integer too), else ValueError."""
+    try:
+        n = operator.index(value)
+    except TypeError:
+        n = 0
+    if isinstance(value, bool) or n <= 0:
+        raise ValueError(f"{what}: {value!r} is not a positive whole number")
+    return n
 
 
 def sweep(
@@ -42,35 +58,45 @@ def sweep(
     *,
     seed: int = 0,
     points: int = 200,
+    start: int = 0,
     batch: int = DEFAULT_BATCH,
     threads: Optional[int] = 1,
 ):
-    """``bodyvib.sweep(model, vary, samples, seed=…, points=…)`` on the
-    cluster of ``client`` (a ``dask.distributed.Client``), in tasks of
-    ``batch`` variants, each run with ``threads`` threads on its worker
+    """``bodyvib.sweep(model, vary, samples, seed=…, points=…, start=…)``
+    on the cluster of ``client`` (a ``dask.distributed.Client``), in tasks
+    of ``batch`` variants, each run with ``threads`` threads on its worker
     (1: the cluster's workers give the parallelism). Returns the same
-    pandas DataFrame as the single-process call, row for row.
+    pandas DataFrame as the single-process call, row for row: variants
+    ``start .. start + samples``, gathered on the client, so at most the
+    2²⁸ values (variants × columns) the single-process call returns.
 
-    Raises ``ValueError`` for a batch that is not a positive integer; a
-    task's error (a variant the model refuses, say) is raised here as the
-    single-process call raises it."""
+    Raises ``ValueError`` for a batch or a count that is not a positive
+    whole number, and the arguments' errors of ``bodyvib.sweep`` before any
+    task is sent; a task's error (a variant the model refuses, say) is
+    raised here as the single-process call raises it."""
     import pandas as pd  # noqa: PLC0415
 
-    if not (isinstance(batch, int) and batch > 0):
-        raise ValueError(f"batch: {batch!r} is not a positive number of variants")
-    if not (isinstance(samples, int) and samples > 0):
-        raise ValueError("samples: ask for at least one variant")
+    batch = _count(batch, "batch")
+    samples = _count(samples, "samples")
+    vary = dict(vary)
+    # One variant here checks the arguments and gives the columns: the
+    # rows gathered on the client are held to the in-process call's limit.
+    width = len(bodyvib.sweep(model, vary, 1, seed=seed, points=points, start=start, as_frame=False))
+    if samples * width > MAX_VALUES:
+        raise ValueError(
+            f"samples: {samples} variants of {width} columns are more than the {MAX_VALUES} "
+            "values one call gathers; sweep in parts (start=…)"
+        )
     # A key of its own (hash=False): a key shared with an earlier call's
     # scatter of the same model is released when that call's future is,
     # and the tasks of this one would lose their input.
     shared = client.scatter(model, broadcast=True, hash=False)
-    vary = dict(vary)
     futures = [
         client.submit(
-            _sweep_batch, shared, vary, start, min(batch, samples - start), seed, points, threads,
-            pure=False,
+            _sweep_batch, shared, vary, first, min(batch, start + samples - first), seed, points,
+            threads, pure=False,
         )
-        for start in range(0, samples, batch)
+        for first in range(start, start + samples, batch)
     ]
     frames = client.gather(futures)
     return pd.concat(frames, ignore_index=True)
@@ -90,12 +116,12 @@ def evaluate_files(
     """``bodyvib.evaluate_file(path, **options)`` of every path on the
     cluster of ``client``, ``batch`` files per task, in the order given.
     The files must be readable by the workers (a shared file system or
-    object store mounted on each).
+    object store mounted on each). Warnings (a bare-number duration
+    shorter than a record) are given on the workers, not here.
 
     Raises the first failing file's error (``bodyvib.ExposureError``,
     ``ValueError``), as the single-process loop would."""
-    if not (isinstance(batch, int) and batch > 0):
-        raise ValueError(f"batch: {batch!r} is not a positive number of files")
+    batch = _count(batch, "batch")
     paths = [os.fspath(p) for p in paths]
     futures = [
         client.submit(_evaluate_batch, paths[i : i + batch], options, pure=False)

@@ -9,18 +9,36 @@ use pyo3::types::PyDict;
 
 use crate::errors;
 
-/// A 1-D float array from any array-like (a list, a numpy array of any
-/// real dtype), copied: the GIL is released while it is used.
-pub fn vector(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+/// `obj` as a contiguous one-dimensional float64 numpy array: a list, or
+/// an array of any real dtype (converted once; a contiguous float64 array
+/// is itself). Complex, text and object values and anything not
+/// one-dimensional are refused, rather than cut to their real part or
+/// wrapped into an array of one.
+fn real_vector<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonlyArray1<'py, f64>> {
     let py = obj.py();
     let np = py.import("numpy")?;
-    let a = np
-        .call_method1("asarray", (obj, np.getattr("float64")?))
-        .map_err(|_| errors::value(format!("{what}: expected an array of numbers")))?;
-    let a: PyReadonlyArray1<'_, f64> = a
-        .extract()
-        .map_err(|_| errors::value(format!("{what}: expected a one-dimensional array")))?;
-    Ok(a.as_array().iter().copied().collect())
+    let numbers = || errors::value(format!("{what}: expected an array of numbers"));
+    let a = np.call_method1("asarray", (obj,)).map_err(|_| numbers())?;
+    let one_dimensional = || errors::value(format!("{what}: expected a one-dimensional array"));
+    if a.getattr("ndim")?.extract::<usize>()? != 1 {
+        return Err(one_dimensional());
+    }
+    let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
+    if !matches!(kind.as_str(), "f" | "i" | "u" | "b") {
+        return Err(if kind == "c" {
+            errors::value(format!("{what}: expected real numbers, not complex ones"))
+        } else {
+            numbers()
+        });
+    }
+    let a = np.call_method1("ascontiguousarray", (a, np.getattr("float64")?))?;
+    a.extract().map_err(|_| one_dimensional())
+}
+
+/// A 1-D float array from any array-like, copied: the GIL is released
+/// while it is used. Refused as [`borrowed`] refuses.
+pub fn vector(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+    Ok(real_vector(obj, what)?.as_array().iter().copied().collect())
 }
 
 /// A 1-D float array from any array-like, borrowed when it already is a
@@ -29,13 +47,7 @@ pub fn vector(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
 /// own functions do. Another Python thread writing into the same array
 /// meanwhile races with the read, as it would with numpy's.
 pub fn borrowed<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonlyArray1<'py, f64>> {
-    let py = obj.py();
-    let np = py.import("numpy")?;
-    let a = np
-        .call_method1("ascontiguousarray", (obj, np.getattr("float64")?))
-        .map_err(|_| errors::value(format!("{what}: expected an array of numbers")))?;
-    a.extract()
-        .map_err(|_| errors::value(format!("{what}: expected a one-dimensional array")))
+    real_vector(obj, what)
 }
 
 /// A matrix as a 2-D float array.

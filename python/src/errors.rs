@@ -72,10 +72,35 @@ pub fn analysis(e: &CoreAnalysisError) -> PyErr {
 pub fn sim(e: &SimError) -> PyErr {
     match e {
         SimError::Analysis(a) => analysis(a),
+        // The library's advice (stream it with `Simulator`) is not the
+        // package's: it has no streaming simulator.
+        SimError::TooLong { values, limit } => PyValueError::new_err(format!(
+            "{values} values are more than a response kept in memory may hold ({limit}): simulate the record in parts"
+        )),
         SimError::Unstable(_) | SimError::Discretisation(_) => {
             AnalysisError::new_err(e.to_string())
         }
         _ => PyValueError::new_err(e.to_string()),
+    }
+}
+
+/// An error of evaluating a record file: `ValueError` for what the
+/// arguments chose (a column, an axis, τ, a sensitivity), else
+/// `bodyvib.ExposureError` — the file, its format, its rate, its values.
+pub fn record(e: &CoreExposureError) -> PyErr {
+    use CoreExposureError as E;
+    match e {
+        E::UnknownColumn { .. }
+        | E::NotAnAxis { .. }
+        | E::MoreColumnsThanAxes { .. }
+        | E::AxisTwice(_)
+        | E::AmbiguousColumns { .. }
+        | E::AxisNotInContext { .. }
+        | E::BadTau(_)
+        | E::WindowTooLong(_)
+        | E::BadSensitivity(_)
+        | E::BadDuration(_) => PyValueError::new_err(e.to_string()),
+        _ => ExposureError::new_err(e.to_string()),
     }
 }
 
@@ -122,12 +147,15 @@ pub fn value(message: impl Into<String>) -> PyErr {
 /// `bodyvib.AnalysisError` when the response cannot be computed, else
 /// `ValueError` (bounds, curves, too few points for the free parameters).
 pub fn fit(py: Python<'_>, origin: &str, e: &FitError) -> PyErr {
-    let message = format!("{origin}: {e}");
+    use bodyvib_core::fit::SensitivityError as S;
     match e {
-        FitError::Sensitivity(_) => AnalysisError::new_err(message),
-        _ => {
-            let _ = py;
-            PyValueError::new_err(message)
+        FitError::Sensitivity(S::Model(m)) => model(py, m),
+        FitError::Sensitivity(S::Analysis(a)) => {
+            let err = analysis(a);
+            let _ = err.value(py).setattr("args", (format!("{origin}: {e}"),));
+            err
         }
+        FitError::Sensitivity(_) => AnalysisError::new_err(format!("{origin}: {e}")),
+        _ => PyValueError::new_err(format!("{origin}: {e}")),
     }
 }

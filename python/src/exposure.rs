@@ -12,6 +12,7 @@ use bodyvib_exposure::context::Context;
 use bodyvib_exposure::evaluate::{AxisChoice, EvalOptions, evaluate as evaluate_record, plan_axes};
 use bodyvib_exposure::record::{ReadOptions, open, parse_duration};
 use bodyvib_exposure::signal::{Axis, evaluate_signal_with};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 
 use crate::arrays::{borrowed, floats};
@@ -46,8 +47,10 @@ fn finite(x: &[f64]) -> PyResult<()> {
     }
 }
 
-fn json<T: serde::Serialize>(value: &T) -> PyResult<String> {
-    serde_json::to_string(value).map_err(|e| errors::value(format!("cannot serialise: {e}")))
+pub fn json<T: serde::Serialize>(value: &T) -> PyResult<String> {
+    // Cannot fail for these types (no maps with keys that are not text).
+    serde_json::to_string(value)
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot serialise: {e}")))
 }
 
 /// The signal `x` (m/s² or rad/s²) at `fs` Hz frequency-weighted by
@@ -168,7 +171,7 @@ pub fn evaluate_file(
     };
     let name = path.display().to_string();
     let at = |e: bodyvib_exposure::ExposureError| {
-        let err = errors::exposure(&e);
+        let err = errors::record(&e);
         let message = format!("{name}: {e}");
         let _ = err.value(py).setattr("args", (message,));
         err

@@ -12,7 +12,7 @@ use bodyvib_core::fit::report::{FitReport, Target};
 use bodyvib_core::fit::starts::{MAX_STARTS, fit_from, latin_hypercube};
 use bodyvib_core::fit::target::{head_vertical, parse, reference_curve};
 use bodyvib_core::fit::{Curve, Free, Problem, Quantity};
-use bodyvib_core::frf::Excitation;
+use bodyvib_core::frf::{Excitation, check_list};
 use bodyvib_core::reference::{REFERENCES, reference};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -23,6 +23,10 @@ use crate::model::PyModel;
 
 /// The largest target file read (16 MiB, as `bodyvib fit --target`).
 const MAX_TARGET_BYTES: u64 = 16 << 20;
+
+/// The most points (all targets together) one fit takes: the Jacobian is
+/// points × free parameters (× 2 with phases), 160 MB at 8 parameters.
+const MAX_POINTS: usize = 1_000_000;
 
 /// Factor range of a free parameter given by name alone (as on the
 /// command line).
@@ -243,7 +247,7 @@ pub fn fit(
     let mut specs: Vec<(String, (f64, f64))> = Vec::new();
     if let Ok(d) = free.cast::<PyDict>() {
         for (k, v) in d.iter() {
-            let range = crate::sweep::pair(&v).ok_or_else(|| {
+            let range = crate::names::pair(&v).ok_or_else(|| {
                 errors::value(format!("free: {k}: expected a pair of factors (lo, hi)"))
             })?;
             specs.push((k.extract()?, range));
@@ -265,7 +269,7 @@ pub fn fit(
                 "free: {spec}: the factors must satisfy 0 < lo <= hi (finite)"
             )));
         }
-        for i in crate::sweep::named(&mut m, "free", spec)? {
+        for i in crate::names::named(&mut m, "free", spec)? {
             let name = m.parameters[i].name.clone();
             if free.iter().any(|f| f.name == name) {
                 return Err(errors::value(format!(
@@ -295,15 +299,20 @@ pub fn fit(
                 .join(", ")
         )));
     }
-    let mut all = Vec::new();
+    // Target files are read and parsed with the GIL released, in order.
+    enum Spec {
+        Ready(Target),
+        File(PathBuf),
+    }
+    let mut specs = Vec::new();
     for (k, t) in targets.iter().enumerate() {
         if let Ok(d) = t.cast::<PyDict>() {
-            all.push(arrays(d, k, &outputs)?);
+            specs.push(Spec::Ready(arrays(d, k, &outputs)?));
         } else if let Ok(s) = t.cast::<PyString>() {
             let s = s.to_str()?;
             match named(s, &outputs)? {
-                Some(target) => all.push(target),
-                None => all.extend(file(&PathBuf::from(s), &outputs)?),
+                Some(target) => specs.push(Spec::Ready(target)),
+                None => specs.push(Spec::File(PathBuf::from(s))),
             }
         } else {
             let path: PathBuf = t.extract().map_err(|_| {
@@ -311,11 +320,31 @@ pub fn fit(
                     "targets[{k}]: expected a reference name, a target file or a dict of arrays"
                 ))
             })?;
-            all.extend(file(&path, &outputs)?);
+            specs.push(Spec::File(path));
         }
     }
+    let all = py.detach(|| {
+        let mut all = Vec::new();
+        for spec in specs {
+            match spec {
+                Spec::Ready(t) => all.push(t),
+                Spec::File(path) => all.extend(file(&path, &outputs)?),
+            }
+        }
+        Ok::<_, PyErr>(all)
+    })?;
     if all.is_empty() {
         return Err(errors::value("targets: give at least one target"));
+    }
+    let points: usize = all.iter().map(|t| t.curve.frequency_hz.len()).sum();
+    if points > MAX_POINTS {
+        return Err(errors::value(format!(
+            "targets: {points} points in all, more than the {MAX_POINTS} one fit takes"
+        )));
+    }
+    for t in &all {
+        check_list(&t.curve.frequency_hz)
+            .map_err(|e| errors::value(format!("{} ({}): {e}", t.name, t.column)))?;
     }
     let origin = m.origin.clone();
     let report = py
@@ -327,5 +356,5 @@ pub fn fit(
             FitReport::new(&m, &free, &all, &fits, &excitation)
         })
         .map_err(|e| errors::fit(py, &origin, &e))?;
-    serde_json::to_string(&report).map_err(|e| errors::value(format!("cannot serialise: {e}")))
+    crate::exposure::json(&report)
 }

@@ -16,6 +16,7 @@ mod fit;
 mod frf;
 mod model;
 mod modes;
+mod names;
 mod simulate;
 mod sweep;
 mod system;

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use bodyvib_core::Model;
-use bodyvib_core::model::LiftError;
+use bodyvib_core::model::{LiftError, ModelErrorKind};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -25,13 +25,24 @@ pub struct PyModel {
     /// The values set, by name, for pickling (a prefixed name is lifted
     /// again when unpickled).
     set: Vec<(String, f64)>,
+    /// The file's absolute path, taken when it was read (pickled in place
+    /// of a relative origin, so that a worker elsewhere finds the files it
+    /// attaches).
+    absolute: Option<String>,
 }
 
 impl PyModel {
     fn new(model: Model) -> PyModel {
+        // Taken now: the working folder may change before it is pickled.
+        let path = std::path::Path::new(&model.origin);
+        let absolute = (path.is_relative() && path.is_file())
+            .then(|| std::path::absolute(path).ok())
+            .flatten()
+            .map(|p| p.display().to_string());
         PyModel {
             model: Arc::new(model),
             set: Vec::new(),
+            absolute,
         }
     }
 
@@ -76,6 +87,7 @@ impl PyModel {
         let out = PyModel {
             model: Arc::new(model),
             set,
+            absolute: self.absolute.clone(),
         };
         // Check now that the values evaluate, rather than at the first use.
         out.values(py)?;
@@ -106,7 +118,16 @@ impl PyModel {
     #[staticmethod]
     #[pyo3(signature = (text, origin = "<string>"))]
     fn from_toml(py: Python<'_>, text: &str, origin: &str) -> PyResult<PyModel> {
-        Model::from_toml(text, origin)
+        let limit = bodyvib_core::model::attach::MAX_MODEL_BYTES;
+        if text.len() as u64 > limit {
+            let reason = format!(
+                "{} bytes, more than the {limit} a model file may have",
+                text.len()
+            );
+            let e = bodyvib_core::ModelError::new(origin, ModelErrorKind::Io(reason));
+            return Err(errors::model(py, &e));
+        }
+        py.detach(|| Model::from_toml(text, origin))
             .map(PyModel::new)
             .map_err(|e| errors::model(py, &e))
     }
@@ -212,14 +233,10 @@ impl PyModel {
     /// Pickled as its text, origin and the values set.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Py<PyAny>)> {
         let restore = py.import("bodyvib._native")?.getattr("_model_from_state")?;
-        // A relative path is made absolute, so that a worker in another
-        // folder finds the files the model attaches.
-        let origin = &self.model.origin;
-        let path = std::path::Path::new(origin);
-        let origin = match std::path::absolute(path) {
-            Ok(p) if path.is_relative() && path.is_file() => p.display().to_string(),
-            _ => origin.clone(),
-        };
+        let origin = self
+            .absolute
+            .clone()
+            .unwrap_or_else(|| self.model.origin.clone());
         let args = (self.model.text().to_string(), origin, self.set.clone());
         Ok((restore, args.into_pyobject(py)?.into_any().unbind()))
     }

@@ -5,8 +5,7 @@
 //! are the same rows whichever batch computes them.
 
 use bodyvib_core::frf::{Spacing, grid};
-use bodyvib_core::model::LiftError;
-use bodyvib_core::sweep::{Sweep, Vary, parameters_of};
+use bodyvib_core::sweep::{Sweep, Vary};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -14,45 +13,14 @@ use rayon::prelude::*;
 use crate::arrays::floats;
 use crate::errors;
 use crate::model::PyModel;
+use crate::names::{named, pair};
 
 /// The most values (variants × columns) one call returns: 2 GiB of f64.
 pub const MAX_VALUES: usize = 1 << 28;
 
-/// The parameters `name` names: one by name (an attached model's by its
-/// prefix), or every stiffness or damping parameter; `what` (`vary`,
-/// `free`) begins the messages.
-pub fn named(model: &mut bodyvib_core::Model, what: &str, name: &str) -> PyResult<Vec<usize>> {
-    let params = match name {
-        "all-stiffness" => parameters_of(model, false),
-        "all-damping" => parameters_of(model, true),
-        n => vec![model.lift_parameter(n).map_err(|e| match e {
-            LiftError::Unknown { available, .. } => errors::value(format!(
-                "{what}: the model has no parameter `{n}` (parameters: {})",
-                available.join(", ")
-            )),
-            e => errors::value(format!("{what}: {n}: {e}")),
-        })?],
-    };
-    if params.is_empty() {
-        return Err(errors::value(format!(
-            "{what}: {name}: no parameter of the model is a {}",
-            if name.contains("damp") {
-                "damping"
-            } else {
-                "stiffness"
-            }
-        )));
-    }
-    Ok(params)
-}
-
-/// A pair of numbers: a tuple, a list or an array of two.
-pub fn pair(v: &Bound<'_, PyAny>) -> Option<(f64, f64)> {
-    match v.extract::<Vec<f64>>().ok()?.as_slice() {
-        [a, b] => Some((*a, *b)),
-        _ => None,
-    }
-}
+/// Variants computed in parallel, then moved into the columns, at a time
+/// (as the command line's sweep).
+const CHUNK: usize = 1 << 14;
 
 /// Variants `start .. start + samples` of `model`, as a dict of columns
 /// (see the Python `bodyvib.sweep`).
@@ -91,9 +59,12 @@ pub fn sweep<'py>(
     if samples == 0 {
         return Err(errors::value("samples: ask for at least one variant"));
     }
-    if start.checked_add(samples).is_none() {
+    if start
+        .checked_add(samples)
+        .is_none_or(|end| end > i64::MAX as usize)
+    {
         return Err(errors::value(
-            "start + samples: beyond the variants' numbering",
+            "start + samples: beyond the variants' numbering (2^63)",
         ));
     }
     let f =
@@ -119,44 +90,60 @@ pub fn sweep<'py>(
             4 * cores
         )));
     }
-    let sweep = Sweep::new(&m, &varied, seed, &f).map_err(|e| errors::sweep(py, &e))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| errors::value(format!("threads: {e}")))?;
-    let rows = py
-        .detach(|| {
-            pool.install(|| {
-                (start..start + samples)
+    let pool = match threads {
+        None => None,
+        Some(t) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .map_err(|e| errors::value(format!("threads: {e}")))?,
+        ),
+    };
+    // Columns filled a chunk of variants at a time: what is held beside
+    // them is one chunk's rows, whatever `samples` is.
+    let mut columns = vec![Vec::with_capacity(samples); width - 1];
+    let mut index = Vec::with_capacity(samples);
+    py.detach(|| {
+        let sweep = Sweep::new(&m, &varied, seed, &f)?;
+        for from in (start..start + samples).step_by(CHUNK) {
+            let to = (from + CHUNK).min(start + samples);
+            let run = || {
+                (from..to)
                     .into_par_iter()
                     .map(|i| sweep.variant(i))
                     .collect::<Result<Vec<_>, _>>()
-            })
-        })
-        .map_err(|e| errors::sweep(py, &e))?;
+            };
+            let rows = match &pool {
+                Some(p) => p.install(run),
+                None => run(),
+            }?;
+            for r in rows {
+                index.push(r.index as i64);
+                let values = r.values.iter().copied();
+                let modes =
+                    (0..n_modes).map(|k| r.frequencies_hz.get(k).copied().unwrap_or(f64::NAN));
+                let peak = [r.peak_hz, r.peak_apparent_mass];
+                for (c, v) in columns.iter_mut().zip(values.chain(modes).chain(peak)) {
+                    c.push(v);
+                }
+            }
+        }
+        Ok(())
+    })
+    .map_err(|e| errors::sweep(py, &e))?;
+    let mut names: Vec<String> = varied
+        .iter()
+        .map(|v| m.parameters[v.parameter].name.clone())
+        .collect();
+    names.extend((1..=n_modes).map(|k| format!("f{k}_hz")));
+    names.extend([
+        "apparent_mass_peak_hz".into(),
+        "apparent_mass_peak_kg".into(),
+    ]);
     let out = PyDict::new(py);
-    out.set_item(
-        "variant",
-        numpy::PyArray1::from_iter(py, rows.iter().map(|r| r.index as i64)),
-    )?;
-    for (k, v) in varied.iter().enumerate() {
-        let column = rows.iter().map(|r| r.values[k]).collect();
-        out.set_item(&m.parameters[v.parameter].name, floats(py, column))?;
+    out.set_item("variant", numpy::PyArray1::from_vec(py, index))?;
+    for (name, column) in names.iter().zip(columns) {
+        out.set_item(name, floats(py, column))?;
     }
-    for k in 0..n_modes {
-        let column = rows
-            .iter()
-            .map(|r| r.frequencies_hz.get(k).copied().unwrap_or(f64::NAN))
-            .collect();
-        out.set_item(format!("f{}_hz", k + 1), floats(py, column))?;
-    }
-    out.set_item(
-        "apparent_mass_peak_hz",
-        floats(py, rows.iter().map(|r| r.peak_hz).collect()),
-    )?;
-    out.set_item(
-        "apparent_mass_peak_kg",
-        floats(py, rows.iter().map(|r| r.peak_apparent_mass).collect()),
-    )?;
     Ok(out)
 }

@@ -33,6 +33,13 @@ def test_a_100000_variant_sweep_equals_the_in_process_sweep(client, seated7):
     assert (remote["variant"].to_numpy() == np.arange(100_000)).all()
 
 
+def test_a_part_from_start_and_numpy_counts(client, seated7):
+    local = bodyvib.sweep(seated7, VARY, 300, seed=4, start=1000)
+    remote = bvd.sweep(client, seated7, VARY, np.int64(300), seed=4, start=1000, batch=np.int32(70))
+    pd.testing.assert_frame_equal(remote, local, check_exact=True)
+    assert remote["variant"].iloc[0] == 1000
+
+
 def test_calls_in_a_row_share_no_inputs(client, seated7):
     # Each call scatters the model under a key of its own: one call's
     # release of it does not cancel the next call's tasks.
@@ -66,7 +73,16 @@ def test_fifty_records_evaluated_on_the_cluster(client, tmp_path):
 
 
 def test_errors_reach_the_caller(client, tmp_path):
-    with pytest.raises(ValueError, match="batch: 0 is not a positive number of variants"):
-        bvd.sweep(client, bodyvib.Model.load("seated7"), VARY, 10, batch=0)
+    model = bodyvib.Model.load("seated7")
+    with pytest.raises(ValueError, match="batch: 0 is not a positive whole number"):
+        bvd.sweep(client, model, VARY, 10, batch=0)
+    with pytest.raises(ValueError, match="samples: True is not a positive whole number"):
+        bvd.sweep(client, model, VARY, True)
+    with pytest.raises(ValueError, match="more than the 268435456 values one call gathers"):
+        bvd.sweep(client, model, VARY, 10**8)
+    with pytest.raises(ValueError, match="vary: the model has no parameter `k9`"):
+        bvd.sweep(client, model, {"k9": (0.9, 1.1)}, 10)
+    with pytest.raises(ValueError, match="batch: 1.5 is not a positive whole number"):
+        bvd.evaluate_files(client, [tmp_path / "missing.csv"], batch=1.5)
     with pytest.raises(bodyvib.ExposureError, match="missing.csv"):
         bvd.evaluate_files(client, [tmp_path / "missing.csv"])

@@ -62,6 +62,8 @@ def test_results_pickle(system, tmp_path):
                 np.testing.assert_array_equal(other, value)
             elif isinstance(value, dict):
                 assert value.keys() == other.keys()
+                for key, v in value.items():
+                    np.testing.assert_array_equal(np.asarray(other[key]), np.asarray(v))
             else:
                 assert other == value or (value != value and other != other)
     path = tmp_path / "r.csv"
@@ -71,10 +73,9 @@ def test_results_pickle(system, tmp_path):
     assert roundtrip(report).data == report.data
 
 
-def test_frf_releases_the_gil(system):
-    """While one thread is inside a long `frf`, another Python thread keeps
-    running: with the GIL held it could not run at all during the call."""
-    f = np.geomspace(0.3, 20.0, 2_000_000)
+def ticks_during(call):
+    """How often another Python thread ran while `call` ran, and for how long
+    it ran: with the GIL held the whole time, it could not run at all."""
     ticks = []
     stop = threading.Event()
 
@@ -84,22 +85,37 @@ def test_frf_releases_the_gil(system):
 
     inside = {}
 
-    def call():
+    def timed():
         inside["start"] = time.perf_counter()
-        system.frf(f)
+        call()
         inside["end"] = time.perf_counter()
 
     counter = threading.Thread(target=count)
     counter.start()
     time.sleep(0.01)
-    worker = threading.Thread(target=call)
+    worker = threading.Thread(target=timed)
     worker.start()
     worker.join()
     stop.set()
     counter.join()
     during = [t for t in ticks if inside["start"] < t < inside["end"]]
-    # The counter appends about a million times a second when it runs; a
-    # call holding the GIL would allow it one switch interval (5 ms) at most.
-    span = inside["end"] - inside["start"]
+    return len(during), inside["end"] - inside["start"]
+
+
+# The counter appends about a million times a second when it runs; a call
+# holding the GIL would allow it one switch interval (5 ms) at most.
+
+
+def test_frf_releases_the_gil(system):
+    f = np.geomspace(0.3, 20.0, 2_000_000)
+    n, span = ticks_during(lambda: system.frf(f))
     assert span > 0.05, "the call is too short to tell"
-    assert len(during) > 1000, (len(during), span)
+    assert n > 1000, (n, span)
+
+
+def test_evaluate_and_weight_release_the_gil():
+    x = np.sin(np.arange(20_000_000) * 0.03)
+    for call in (lambda: bodyvib.evaluate(x, 1000.0), lambda: bodyvib.weight(x, 1000.0, "Wk")):
+        n, span = ticks_during(call)
+        assert span > 0.05, "the call is too short to tell"
+        assert n > 1000, (n, span)

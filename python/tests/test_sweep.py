@@ -41,6 +41,27 @@ def test_sweep_rows_equal_the_command_line(seated7):
     pd.testing.assert_frame_equal(got, expected, check_exact=True, check_dtype=False)
 
 
+def test_a_row_against_scipy_and_a_dense_solve(seated7):
+    """Each row's frequencies are eigh of (K, M) at its values, its peak the
+    largest |apparent mass| of a dense numpy solve on the same grid."""
+    import scipy.linalg
+
+    from test_system import dense_frf
+
+    rows = bodyvib.sweep(seated7, VARY, 3, seed=9, as_frame=False)
+    f = np.geomspace(0.3, 20.0, 200)
+    for i in range(3):
+        model = seated7.with_parameters(**{name: rows[name][i] for name in VARY})
+        system = model.assemble()
+        w2 = scipy.linalg.eigh(system.K, system.M, eigvals_only=True)
+        got = [rows[f"f{k + 1}_hz"][i] for k in range(len(w2))]
+        np.testing.assert_allclose(got, np.sqrt(w2) / (2 * np.pi), rtol=1e-9)
+        _, am = dense_frf(system, f)
+        k = np.argmax(np.abs(am))
+        assert rows["apparent_mass_peak_hz"][i] == pytest.approx(f[k], rel=1e-12)
+        assert rows["apparent_mass_peak_kg"][i] == pytest.approx(np.abs(am[k]), rel=1e-8)
+
+
 def test_batches_partition_the_same_rows(seated7):
     whole = bodyvib.sweep(seated7, VARY, 30, seed=2, as_frame=False)
     parts = [bodyvib.sweep(seated7, VARY, n, seed=2, start=s, as_frame=False)

@@ -115,12 +115,19 @@ pub fn grid(
 /// Checks an explicit list of frequencies.
 ///
 /// # Errors
-/// [`AnalysisError::BadGrid`] for an empty list,
-/// [`AnalysisError::BadFrequency`] for a frequency that is not finite or
-/// lies outside [`FREQUENCY_RANGE_HZ`].
+/// [`AnalysisError::BadGrid`] for an empty list or one of more than
+/// [`MAX_POINTS`] (as a grid), [`AnalysisError::BadFrequency`] for a
+/// frequency that is not finite or lies outside [`FREQUENCY_RANGE_HZ`].
 pub fn check_list(frequencies_hz: &[f64]) -> Result<(), AnalysisError> {
     if frequencies_hz.is_empty() {
         return Err(GridError::EmptyList.into());
+    }
+    if frequencies_hz.len() > MAX_POINTS {
+        return Err(GridError::TooManyPoints {
+            points: frequencies_hz.len(),
+            limit: MAX_POINTS,
+        }
+        .into());
     }
     frequencies_hz.iter().try_for_each(|&f| check(f))
 }

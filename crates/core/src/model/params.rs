@@ -28,8 +28,7 @@ impl Model {
     /// Gives parameter `i` the value `value` (SI) in place of its
     /// definition, so that every later evaluation (and the parameters
     /// defined from it) uses it; returns false, changing nothing, when `i`
-    /// names no parameter. The value is not checked: refuse one that is not
-    /// finite before.
+    /// names no parameter or `value` is not finite.
     ///
     /// # Example
     /// ```
@@ -37,10 +36,12 @@ impl Model {
     /// let i = m.parameters.iter().position(|p| p.name == "k1z").unwrap();
     /// assert!(m.set_parameter(i, 2.0e5));
     /// assert_eq!(m.parameter_values()?.values()[i], 2.0e5);
+    /// assert!(!m.set_parameter(i, f64::NAN));
+    /// assert_eq!(m.parameter_values()?.values()[i], 2.0e5);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn set_parameter(&mut self, i: usize, value: f64) -> bool {
-        let Some(p) = self.parameters.get_mut(i) else {
+        let Some(p) = self.parameters.get_mut(i).filter(|_| value.is_finite()) else {
             return false;
         };
         let text = value.to_string();

@@ -9,7 +9,8 @@ use super::model::{Channel, ChannelChoice, Quantity};
 use super::{Drive, Options, SimError, Simulator, Start};
 use crate::system::System;
 
-/// Values [`System::simulate`] keeps in memory at most (2 GiB of f64).
+/// Values [`System::simulate`] keeps in memory at most (2 GiB of f64; the
+/// rows are held once more while they are turned into columns).
 pub const MAX_VALUES: u64 = 1 << 28;
 
 /// The channels of a simulation, sample by sample.
