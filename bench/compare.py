@@ -250,6 +250,15 @@ def main():
     a, b = statistics.median(rp["ours"]), statistics.median(rp["peer"])
     n = int(3600 * args.hours * 1000)
     rows.append((f"8. Python `bodyvib.evaluate` of a {args.hours:g} h numpy array at 1 kHz (Wk, a_w, VDV, MTVV) against phonometry on the same array in the same process (target ≥ 20×)", b, a, err, n * 4 / CLOCK_HZ / a))
+    # 9. The GIL released: eight `System.frf` calls of 200 000 points on
+    # one thread, then on two threads of the same process.
+    tone, ttwo = [], []
+    for _ in range(max(2, args.rounds // 2)):
+        r = run_json([args.python, pycases, "threads", "200000", "8"])
+        tone.append(r["peer"][0])
+        ttwo.append(r["ours"][0])
+    a, b = statistics.median(ttwo), statistics.median(tone)
+    rows.append(("9. eight Python `System.frf` calls of 200 000 points: on two threads (bodyvib column) against one after the other (peer column); the ratio is what the released GIL gives on two cores", b, a, 0.0, 8 * 20 * frf_flops / PEAK_FLOPS / a / 2))
     write(args.out, rows)
 
 

@@ -10,6 +10,10 @@
         VDV, MTVV) against phonometry's apply_weighting, VDV and MTVV on
         the same array, alternately.
 
+    python_cases.py threads POINTS CALLS
+        CALLS calls of System.frf at POINTS points on one thread, then on
+        two: with the GIL released, two threads take about half the time.
+
 Prints JSON: {"ours": [s…], "peer": [s…], "check": {…}}.
 """
 import json
@@ -63,12 +67,33 @@ def evaluate(seconds, repeat):
     return {"ours": ours, "peer": peer, "check": check}
 
 
+def threads(points, calls):
+    """`calls` frequency responses of POINTS points, one after the other and
+    then on two threads: the GIL released, two run at once."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    system = bodyvib.Model.load("seated7").assemble()
+    f = np.geomspace(0.3, 20.0, points)
+    system.frf(f)
+    t = time.perf_counter()
+    for _ in range(calls):
+        system.frf(f)
+    one = time.perf_counter() - t
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        t = time.perf_counter()
+        list(pool.map(lambda _: system.frf(f), range(calls)))
+        two = time.perf_counter() - t
+    return {"ours": [two], "peer": [one], "check": {}}
+
+
 def main():
     a = sys.argv[1:]
     if a[0] == "frf":
         out = frf(a[1], int(a[2]), int(a[3]))
     elif a[0] == "evaluate":
         out = evaluate(float(a[1]), int(a[2]))
+    elif a[0] == "threads":
+        out = threads(int(a[1]), int(a[2]))
     else:
         sys.exit(f"python_cases: unknown case {a[0]}")
     print(json.dumps(out))
