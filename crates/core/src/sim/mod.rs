@@ -24,6 +24,7 @@
 //! coordinate at rest (q = q̇ = 0, so w = −R u₀, ẇ = −R u̇₀ for a given
 //! motion), with an acceleration record taken as zero before it starts.
 
+pub mod classes;
 pub mod convert;
 mod kernel;
 #[cfg(target_arch = "x86_64")]
