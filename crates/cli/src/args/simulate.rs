@@ -23,6 +23,11 @@ pub struct SimulateArgs {
     /// A half-sine shock `A:T` (peak A m/s², T s long) or `A:T@T0` (starting at T0 s; default 1 s).
     #[arg(long, value_name = "A:T[@T0]", group = "synthetic")]
     pub shock: Option<String>,
+    /// A seat-test input class (EN ISO 7096 EM1–EM9, EN 13490 IT1–IT4, ISO
+    /// 5007 AG1–AG3): Gaussian with the class's PSD in its band, scaled to
+    /// its r.m.s. over the run (--duration, --seed).
+    #[arg(long, value_name = "CLASS", group = "synthetic")]
+    pub input_class: Option<String>,
     /// An ISO 8608 road of class A–H, driven at --speed.
     #[arg(long, value_name = "CLASS", group = "synthetic", requires = "speed")]
     pub road: Option<String>,

@@ -240,6 +240,48 @@ fn seat_from_simulation_equals_seat_from_the_frequency_response() {
     assert!((get("input floor", "a_w") / get("input floor", "a_w_predicted") - 1.0).abs() < 0.03);
 }
 
+/// An EN ISO 7096 input class on a suspension seat (180 s, as a test run):
+/// the seat's SEAT-like ratio from the simulation against the FRF × PSD
+/// prediction of the same class's PSD; the platform's a_w, which the class
+/// scaling fixes through its unweighted r.m.s., against the prediction.
+#[test]
+fn an_input_class_drives_a_seat() {
+    let j = bodyvib(&[
+        "simulate",
+        "seated7-on-suspension-seat",
+        "--input-class",
+        "EM6",
+        "--duration",
+        "180",
+        "--seed",
+        "5",
+        "--evaluate",
+        "--format",
+        "json",
+    ])
+    .json();
+    let e = j["evaluation"].as_array().unwrap();
+    let get = |name: &str, key: &str| {
+        e.iter().find(|x| x["signal"] == name).unwrap()[key]
+            .as_f64()
+            .unwrap()
+    };
+    let seat = get("seat_vertical_acc", "a_w") / get("input floor", "a_w");
+    let predicted = get("seat_vertical_acc", "a_w_predicted") / get("input floor", "a_w_predicted");
+    assert!(
+        (seat / predicted - 1.0).abs() < 0.05,
+        "{seat} vs {predicted}"
+    );
+    assert!((get("input floor", "a_w") / get("input floor", "a_w_predicted") - 1.0).abs() < 0.01);
+    bodyvib(&["simulate", "seated7", "--input-class", "EM10"]).error_with(&[
+        "--input-class EM10: no such class (classes: EM1, EM2,",
+        "AG3)",
+    ]);
+    bodyvib(&["simulate", "seated7", "--input-class", "EM6", "--fs", "30"]).error_with(&[
+        "--input-class EM6: the PSD reaches 17.78 Hz, at or above the Nyquist frequency 15 Hz",
+    ]);
+}
+
 #[test]
 fn synthetic_inputs_and_their_refusals() {
     for args in [

@@ -113,7 +113,7 @@ impl InputClass {
     /// assert!((em1.target_psd(2.0) - 2.1951).abs() < 1e-4);
     /// ```
     pub fn target_psd(&self, frequency_hz: f64) -> f64 {
-        if !(frequency_hz > 0.0) {
+        if frequency_hz.is_nan() || frequency_hz <= 0.0 {
             return 0.0;
         }
         let (n, hp) = self.high_pass;

@@ -71,6 +71,29 @@ pub(super) fn drives(args: &SimulateArgs, sys: &System) -> Result<Drives> {
         sources[j] = Some(Box::new(signal(kind)?));
         random = psd.take().map(|g| (j, g));
     }
+    if let Some(name) = &args.input_class {
+        not_both()?;
+        let class = input_class(name).ok_or_else(|| {
+            let names: Vec<&str> = CLASSES.iter().map(|c| c.name).collect();
+            anyhow!(
+                "--input-class {name}: no such class (classes: {})",
+                names.join(", ")
+            )
+        })?;
+        let seconds = match &args.duration {
+            Some(d) => parse_duration(d).map_err(|e| anyhow!("--duration: {e}"))?,
+            None => 60.0,
+        };
+        let samples = (seconds * fs_synthetic).round() as u64;
+        let signal = ClassSignal::new(class, fs_synthetic, args.seed, samples)
+            .map_err(|e| anyhow!("--input-class {name}: {e}"))?;
+        let j = target()?;
+        sources[j] = Some(Box::new(signal));
+        let psd = class
+            .psd()
+            .map_err(|e| anyhow!("--input-class {name}: {e}"))?;
+        random = Some((j, psd));
+    }
     if let Some(road) = road(args, fs_synthetic, &mut psd)? {
         not_both()?;
         let j = target()?;

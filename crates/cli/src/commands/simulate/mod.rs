@@ -9,6 +9,7 @@ mod render;
 
 use anyhow::{Result, anyhow, bail};
 use bodyvib_core::System;
+use bodyvib_core::sim::classes::{CLASSES, ClassSignal, input_class};
 use bodyvib_core::sim::convert::InputKind;
 use bodyvib_core::sim::profile::Profile;
 use bodyvib_core::sim::signal::{Generator, Kind, Psd};
@@ -45,7 +46,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     } = drives(args, &sys)?;
     if sources.iter().all(Option::is_none) {
         bail!(
-            "nothing drives the model: give --sine, --sweep, --random, --shock, --road or --input NAME=FILE"
+            "nothing drives the model: give --sine, --sweep, --random, --shock, --input-class, --road or --input NAME=FILE"
         );
     }
     if let (Some(fs), Some(given)) = (record_fs, args.fs)
