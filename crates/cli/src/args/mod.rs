@@ -8,6 +8,7 @@ mod evaluate;
 mod fit;
 mod frf;
 mod report;
+mod signal;
 mod simulate;
 mod sweep;
 
@@ -15,6 +16,7 @@ pub use evaluate::{ContextArg, EvaluateArgs};
 pub use fit::{FitArgs, FitFormat};
 pub use frf::{FrfArgs, SpacingArg};
 pub use report::ReportArgs;
+pub use signal::SignalArgs;
 pub use simulate::{KindArg, SimulateArgs, StartArg};
 pub use sweep::SweepArgs;
 
@@ -81,6 +83,9 @@ pub enum Command {
     /// Identification: fit parameters to measured (or reference) apparent
     /// mass and transmissibilities, with standard errors and 95 % intervals.
     Fit(FitArgs),
+    /// A seat-test input signal (EN ISO 7096 / EN 13490 / ISO 5007 class) to
+    /// a WAV, NPY or CSV file, to play on a rig or drive `simulate --input`.
+    Signal(SignalArgs),
 }
 
 #[derive(Debug, Args)]

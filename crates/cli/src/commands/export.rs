@@ -39,7 +39,7 @@ impl Export {
             })
             .collect();
         Ok(Export {
-            series: Series::create(path, &named, fs, None)?,
+            series: Series::create(path, &named, fs, None, "time_s")?,
             queues: vec![Default::default(); axes.len()],
             row: Vec::new(),
             failed: None,

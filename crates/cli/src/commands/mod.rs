@@ -9,6 +9,7 @@ mod inspect;
 mod modes;
 mod references;
 mod report;
+mod signal;
 mod simulate;
 mod sweep;
 
@@ -52,6 +53,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Report(args) => report::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Fit(args) => fit::run(&args),
+        Command::Signal(args) => signal::run(&args),
     }
 }
 

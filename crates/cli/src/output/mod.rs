@@ -171,12 +171,14 @@ pub struct Series {
 
 impl Series {
     /// Starts `path` for `channels` at `fs`, refusing up front a length
-    /// (when known) that the format cannot hold.
+    /// (when known) that the format cannot hold; a CSV's time column is
+    /// headed by `time` (`time_s`, `t`).
     pub fn create(
         path: &std::path::Path,
         named: &[(String, String)],
         fs: f64,
         samples: Option<u64>,
+        time: &str,
     ) -> Result<Series> {
         let format = SeriesFormat::of_path(path);
         let ctx = || format!("{}: cannot write", path.display());
@@ -184,7 +186,8 @@ impl Series {
             .check_capacity(samples.unwrap_or(0), named.len())
             .with_context(ctx)?;
         let (guard, file) = Streamed::create(path)?;
-        let writer = SeriesWriter::new(format, file, named, fs).with_context(ctx)?;
+        let writer =
+            SeriesWriter::with_time_column(format, file, named, fs, time).with_context(ctx)?;
         Ok(Series {
             guard,
             writer,

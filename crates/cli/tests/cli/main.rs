@@ -17,5 +17,6 @@ mod fit;
 mod golden;
 mod happy;
 mod outputs;
+mod signal;
 mod simulate;
 mod sweep;

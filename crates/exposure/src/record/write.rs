@@ -196,15 +196,42 @@ impl<W: Write + Seek> SeriesWriter<W> {
     /// ```
     pub fn new(
         format: SeriesFormat,
+        w: W,
+        channels: &[(String, String)],
+        fs_hz: f64,
+    ) -> Result<Self, WriteError> {
+        SeriesWriter::with_time_column(format, w, channels, fs_hz, "time_s")
+    }
+
+    /// As [`SeriesWriter::new`], a CSV's time column called `time` (`t`,
+    /// say, which every reader of records takes for time).
+    ///
+    /// # Errors
+    /// As [`SeriesWriter::new`].
+    ///
+    /// # Example
+    /// ```
+    /// use bodyvib_exposure::record::write::{SeriesFormat, SeriesWriter};
+    /// let names = [("z".to_string(), "m/s^2".to_string())];
+    /// let mut text = std::io::Cursor::new(Vec::new());
+    /// let mut w = SeriesWriter::with_time_column(SeriesFormat::Csv, &mut text, &names, 2.0, "t")?;
+    /// w.write(&[1.0, 2.0])?;
+    /// w.finish()?;
+    /// assert_eq!(String::from_utf8(text.into_inner()).unwrap(), "t,z\n0,1e0\n0.5,2e0\n");
+    /// # Ok::<(), bodyvib_exposure::record::write::WriteError>(())
+    /// ```
+    pub fn with_time_column(
+        format: SeriesFormat,
         mut w: W,
         channels: &[(String, String)],
         fs_hz: f64,
+        time: &str,
     ) -> Result<Self, WriteError> {
         let c = channels.len();
         format.check_capacity(0, c)?;
         let inner = match format {
             SeriesFormat::Csv => {
-                let mut header = String::from("time_s");
+                let mut header = String::from(time);
                 for (name, _) in channels {
                     header.push(',');
                     header.push_str(name);

@@ -85,7 +85,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
                 .iter()
                 .map(|c| (c.name.clone(), c.unit.clone()))
                 .collect();
-            Some(Series::create(path, &named, fs, samples)?)
+            Some(Series::create(path, &named, fs, samples, "time_s")?)
         }
         None => None,
     };
