@@ -32,7 +32,8 @@ pub fn run(args: &SignalArgs) -> Result<()> {
         None => DEFAULT_DURATION_S,
     };
     let samples = (seconds * args.fs).round();
-    if !(samples >= 1.0) {
+    // NaN (a duration that is not finite) fails this too.
+    if samples.is_nan() || samples < 1.0 {
         bail!("--duration {seconds} s at {} Hz is not one sample", args.fs);
     }
     let samples = samples as u64;
