@@ -208,6 +208,14 @@ fn refusals_are_one_line() {
 /// same from the frequency response and the input PSD. A 300 s record with
 /// an 18 Hz band leaves about 1/√(2·18·300) ≈ 1 % of statistical spread in
 /// each a_w; they agree within 2 %.
+/// `key` of the row of `signal` in `simulate --evaluate --format json`.
+fn evaluated(j: &serde_json::Value, signal: &str, key: &str) -> f64 {
+    let rows = j["evaluation"].as_array().unwrap();
+    rows.iter().find(|x| x["signal"] == signal).unwrap()[key]
+        .as_f64()
+        .unwrap()
+}
+
 #[test]
 fn seat_from_simulation_equals_seat_from_the_frequency_response() {
     let j = bodyvib(&[
@@ -224,12 +232,7 @@ fn seat_from_simulation_equals_seat_from_the_frequency_response() {
         "json",
     ])
     .json();
-    let e = j["evaluation"].as_array().unwrap();
-    let get = |name: &str, key: &str| {
-        e.iter().find(|x| x["signal"] == name).unwrap()[key]
-            .as_f64()
-            .unwrap()
-    };
+    let get = |name: &str, key: &str| evaluated(&j, name, key);
     let simulated = get("seat_vertical_acc", "a_w") / get("input floor", "a_w");
     let predicted = get("seat_vertical_acc", "a_w_predicted") / get("input floor", "a_w_predicted");
     assert!(
@@ -260,12 +263,7 @@ fn an_input_class_drives_a_seat() {
         "json",
     ])
     .json();
-    let e = j["evaluation"].as_array().unwrap();
-    let get = |name: &str, key: &str| {
-        e.iter().find(|x| x["signal"] == name).unwrap()[key]
-            .as_f64()
-            .unwrap()
-    };
+    let get = |name: &str, key: &str| evaluated(&j, name, key);
     let seat = get("seat_vertical_acc", "a_w") / get("input floor", "a_w");
     let predicted = get("seat_vertical_acc", "a_w_predicted") / get("input floor", "a_w_predicted");
     assert!(
