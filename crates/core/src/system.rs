@@ -218,6 +218,20 @@ impl System {
         })
     }
 
+    /// The unit of the motion that drives the model: its one input's, or
+    /// the unit all its inputs share (empty when they differ or there are
+    /// none).
+    ///
+    /// # Example
+    /// ```
+    /// let sys = bodyvib_core::presets::load("seated7")?.assemble()?;
+    /// assert_eq!(sys.drive_unit(), "m");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn drive_unit(&self) -> String {
+        crate::frf::common_unit(self)
+    }
+
     /// Unit of a transmissibility `output / input` (`-` when both are the same).
     pub fn transmissibility_unit(&self, output: &OutputMap, input_unit: &str) -> String {
         match (output.unit.as_str(), input_unit) {

@@ -363,3 +363,121 @@ fn a_parameter_varied_by_two_draws_multiplies_their_factors() {
     }
     check_against_general(&model, &vary, 20);
 }
+
+/// One mass on a spring and damper under a flat unit input PSD: the
+/// integral of the output's |T|² over 0.5–20 Hz from the sweep's quadrature
+/// (the trapezoid rule on 2001 points) against the closed form of
+/// T² = (1 + (2ζr)²)/((1 − r²)² + (2ζr)²) integrated on 200 001 points, on
+/// the general path (k varied, c = 2ζ√(km)) and the affine one (ζ varied).
+#[test]
+fn quadrature_integrals_match_the_closed_form_on_both_paths() {
+    let text = r#"
+format = "bodyvib-model/1"
+coordinates = [ { name = "z", unit = "m" } ]
+inputs = [ { name = "seat", symbol = "u", unit = "m" } ]
+inertias = [ { name = "body", value = "m", motion = "z" } ]
+elements = [ { name = "spring", stiffness = "k", damping = "c", stretch = "z - u" } ]
+outputs = [ { name = "top", unit = "m", motion = "z" } ]
+[parameters]
+m = 60.0
+k = 50000.0
+zeta = 0.3
+c = "2*zeta*(k*m)^0.5"
+"#;
+    let model = Model::from_toml(text, "test").unwrap();
+    let trapezoid = |a: f64, b: f64, n: usize| -> (Vec<f64>, Vec<f64>) {
+        let h = (b - a) / n as f64;
+        let f = (0..=n).map(|i| a + h * i as f64).collect();
+        let w = (0..=n)
+            .map(|i| if i == 0 || i == n { h / 2.0 } else { h })
+            .collect();
+        (f, w)
+    };
+    let (f, w) = trapezoid(0.5, 20.0, 2000);
+    let q = bodyvib_core::sweep::Quadrature {
+        frequency_hz: f,
+        integrals: vec![bodyvib_core::sweep::Integral {
+            output: 0,
+            weights: w,
+        }],
+    };
+    let closed = |k: f64, zeta: f64| -> f64 {
+        let fn_hz = (k / 60.0).sqrt() / (2.0 * std::f64::consts::PI);
+        let (f, w) = trapezoid(0.5, 20.0, 200_000);
+        f.iter()
+            .zip(&w)
+            .map(|(f, w)| {
+                let r = f / fn_hz;
+                let d = (2.0 * zeta * r).powi(2);
+                w * (1.0 + d) / ((1.0 - r * r).powi(2) + d)
+            })
+            .sum::<f64>()
+            .sqrt()
+    };
+    let grid = [1.0, 2.0, 4.0];
+    for (name, affine) in [("k", false), ("zeta", true)] {
+        let p = model
+            .parameters
+            .iter()
+            .position(|p| p.name == name)
+            .unwrap();
+        let vary = [Vary::uniform(p, 0.5, 2.0, 0)];
+        let sweep = Sweep::new(&model, &vary, 1, &grid)
+            .unwrap()
+            .with_quadrature(q.clone())
+            .unwrap();
+        assert_eq!(sweep.is_affine(), affine);
+        for i in 0..8 {
+            let v = sweep.variant(i).unwrap();
+            let (k, zeta) = if affine {
+                (50000.0, v.values[0])
+            } else {
+                (v.values[0], 0.3)
+            };
+            let want = closed(k, zeta);
+            assert!(
+                close(v.integrals[0], want, 1e-5),
+                "{name} {i}: {} vs {want}",
+                v.integrals[0]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_quadrature_that_does_not_fit_is_refused() {
+    let model = presets::load("seated7").unwrap();
+    let k = model
+        .parameters
+        .iter()
+        .position(|p| p.name == "k1z")
+        .unwrap();
+    let sweep = Sweep::new(&model, &[Vary::uniform(k, 0.9, 1.1, 0)], 1, &[1.0, 2.0]).unwrap();
+    let outputs = sweep.outputs().len();
+    let q = |f: Vec<f64>, output: usize, weights: Vec<f64>| bodyvib_core::sweep::Quadrature {
+        frequency_hz: f,
+        integrals: vec![bodyvib_core::sweep::Integral { output, weights }],
+    };
+    for (quadrature, why) in [
+        (
+            q(vec![1.0, 2.0], outputs, vec![1.0, 1.0]),
+            format!("integral 0: output {outputs} but the model has {outputs}"),
+        ),
+        (
+            q(vec![1.0, 2.0], 0, vec![1.0]),
+            "integral 0: 1 weights for 2 frequencies".to_string(),
+        ),
+        (
+            q(vec![1.0, 2.0], 0, vec![1.0, -1.0]),
+            "integral 0: weight -1 (each must be finite and ≥ 0)".to_string(),
+        ),
+    ] {
+        let err = sweep.clone().with_quadrature(quadrature).unwrap_err();
+        assert_eq!(err.to_string(), format!("sweep: quadrature: {why}"));
+    }
+    let err = sweep
+        .clone()
+        .with_quadrature(q(vec![1.0, -2.0], 0, vec![1.0, 1.0]))
+        .unwrap_err();
+    assert!(err.to_string().starts_with("sweep: quadrature: "), "{err}");
+}

@@ -7,6 +7,8 @@ crate above `bodyvib-core` (models, responses) and `bodyvib-exposure`
 
 - [`predict`]: a_w of an output (or of the input) from the frequency
   response and the input's PSD, (∫ G |H|² |W|² df)^½ — SEAT both ways.
+- [`population`]: a sweep's variants as exposures: each output's a_w
+  and SEAT for an input PSD, per variant.
 - [`record`]: a measured record (CSV, WAV) as the source of an input's
   motion in a streamed run (`bodyvib_core::sim::stream`).
 - [`assess`]: a run's statistics and the ISO 2631-1 evaluation of its
@@ -39,6 +41,7 @@ assert!(z.weighted.a_w > 0.0);
 */
 
 pub mod assess;
+pub mod population;
 pub mod predict;
 pub mod record;
 pub mod seat_test;

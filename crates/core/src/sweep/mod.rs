@@ -16,8 +16,10 @@ mod affine;
 pub mod bands;
 pub mod distribution;
 mod fast;
+pub mod quadrature;
 
 pub use distribution::Distribution;
+pub use quadrature::{Integral, Quadrature};
 
 use crate::error::AnalysisError;
 use crate::frf::peaks::{Peak, peak};
@@ -73,6 +75,9 @@ pub struct Variant {
     /// Each output's transmissibility peak, found the same way, in the
     /// order of [`Sweep::outputs`].
     pub transmissibility_peaks: Vec<Peak>,
+    /// The values of the sweep's integrals ([`Sweep::with_quadrature`]),
+    /// in order; empty without them.
+    pub integrals: Vec<f64>,
     /// The magnitudes on the grid, when the sweep keeps them
     /// ([`Sweep::keep_curves`]).
     pub curves: Option<Curves>,
@@ -165,6 +170,9 @@ pub enum SweepError {
     /// positive definite.
     #[error("sweep: correlation: {0}")]
     Correlation(String),
+    /// The quadrature does not fit the sweep (see [`Sweep::with_quadrature`]).
+    #[error("sweep: quadrature: {0}")]
+    Quadrature(String),
     /// A variant's factors are not one finite, positive number per varied parameter.
     #[error(
         "variant {index}: {given} factors for {varied} varied parameters, each finite and positive"
@@ -194,7 +202,9 @@ pub struct Sweep<'a> {
     vary: Vec<Vary>,
     seed: u64,
     grid_hz: Vec<f64>,
+    /// The grid's angular frequencies, then the quadrature's.
     omega_rad_s: Vec<f64>,
+    quadrature: Option<Quadrature>,
     /// Amplitudes of the inputs: the one input, or all together.
     excitation: Vec<f64>,
     fast: Option<affine::Affine>,
@@ -269,13 +279,11 @@ impl<'a> Sweep<'a> {
                 .map(|f| 2.0 * std::f64::consts::PI * f)
                 .collect(),
             fast: affine::Affine::new(model, (&base, &values), vary, &checks),
+            quadrature: None,
             excitation,
             chol: None,
             outputs: {
-                let input_unit = match base.inputs.as_slice() {
-                    [one] => one.unit.clone(),
-                    _ => crate::frf::common_unit(&base),
-                };
+                let input_unit = base.drive_unit();
                 (base.outputs.iter())
                     .map(|o| (o.name.clone(), base.transmissibility_unit(o, &input_unit)))
                     .collect()
@@ -300,6 +308,47 @@ impl<'a> Sweep<'a> {
     /// The grid (Hz).
     pub fn grid_hz(&self) -> &[f64] {
         &self.grid_hz
+    }
+
+    /// With the integrals of `q` in every variant's
+    /// [`Variant::integrals`]: the outputs are solved at its frequencies
+    /// too, on the same path as the grid's.
+    ///
+    /// # Errors
+    /// [`SweepError::Quadrature`] when its frequencies are not a grid
+    /// [`check_list`] accepts, or an integral names no output or has not
+    /// one finite weight ≥ 0 per frequency.
+    ///
+    /// # Example
+    /// ```
+    /// use bodyvib_core::sweep::{Integral, Quadrature, Sweep, Vary};
+    /// let model = bodyvib_core::presets::load("seated7")?;
+    /// let k = model.parameters.iter().position(|p| p.name == "k1z").unwrap();
+    /// // Σ |H(fᵢ)|² Δf on a coarse grid: a mean square per unit input PSD.
+    /// let f: Vec<f64> = (1..=40).map(|i| 0.5 * i as f64).collect();
+    /// let q = Quadrature {
+    ///     frequency_hz: f.clone(),
+    ///     integrals: vec![Integral { output: 0, weights: vec![0.5; f.len()] }],
+    /// };
+    /// let grid = [1.0, 2.0, 4.0];
+    /// let sweep = Sweep::new(&model, &[Vary::uniform(k, 0.9, 1.1, 0)], 1, &grid)?
+    ///     .with_quadrature(q)?;
+    /// let v = sweep.variant(0)?;
+    /// assert_eq!(v.integrals.len(), 1);
+    /// assert!(v.integrals[0] > 0.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_quadrature(mut self, q: Quadrature) -> Result<Sweep<'a>, SweepError> {
+        q.check(self.outputs.len())
+            .map_err(SweepError::Quadrature)?;
+        self.omega_rad_s.truncate(self.grid_hz.len());
+        self.omega_rad_s.extend(
+            q.frequency_hz
+                .iter()
+                .map(|f| 2.0 * std::f64::consts::PI * f),
+        );
+        self.quadrature = Some(q);
+        Ok(self)
     }
 
     /// With the draws correlated by `matrix` (row-major, one row and column
@@ -352,8 +401,8 @@ impl<'a> Sweep<'a> {
             });
         }
         let general = || {
-            variant_with(self.model, &self.vary, f.clone(), index, &self.grid_hz)
-                .map(|v| self.trim(v))
+            let grids = (self.grid_hz.as_slice(), self.quadrature.as_ref());
+            variant_with(self.model, &self.vary, f.clone(), index, grids).map(|v| self.trim(v))
         };
         let Some(fast) = &self.fast else {
             return general();
@@ -366,7 +415,15 @@ impl<'a> Sweep<'a> {
                 index,
                 source: Box::new(source),
             }),
-            Some(Ok(o)) => {
+            Some(Ok(mut o)) => {
+                let n = self.grid_hz.len();
+                o.apparent_mass.truncate(n);
+                let at_quadrature: Vec<Vec<f64>> =
+                    o.outputs.iter_mut().map(|c| c.split_off(n)).collect();
+                let integrals = match &self.quadrature {
+                    Some(q) => q.values(&at_quadrature),
+                    None => Vec::new(),
+                };
                 let curves = Curves {
                     apparent_mass: o.apparent_mass,
                     outputs: o.outputs,
@@ -380,6 +437,7 @@ impl<'a> Sweep<'a> {
                     peak_hz: am.frequency_hz,
                     peak_apparent_mass: am.magnitude,
                     transmissibility_peaks: peaks,
+                    integrals,
                     curves: self.keep.then_some(curves),
                 })
             }
@@ -492,17 +550,18 @@ pub fn variant(
         vary,
         factors(vary, seed, index, None),
         index,
-        grid_hz,
+        (grid_hz, None),
     )
 }
 
-/// [`variant`] with its factors `f` given.
+/// [`variant`] with its factors `f` given, on the grid and, when there is
+/// one, the quadrature's frequencies.
 fn variant_with(
     model: &Model,
     vary: &[Vary],
     f: Vec<f64>,
     index: usize,
-    grid_hz: &[f64],
+    (grid_hz, quadrature): (&[f64], Option<&Quadrature>),
 ) -> Result<Variant, SweepError> {
     let mut scale = vec![1.0; model.parameters.len()];
     for (v, &x) in vary.iter().zip(&f) {
@@ -532,6 +591,16 @@ fn variant_with(
             .collect(),
     };
     let (am, peaks) = curves.peaks(grid_hz);
+    let integrals = match quadrature {
+        Some(q) => {
+            let r = frequency_response(&sys, &excitation, &q.frequency_hz).map_err(a_err)?;
+            let at: Vec<Vec<f64>> = (r.outputs.iter())
+                .map(|o| o.values.iter().map(|z| z.norm()).collect())
+                .collect();
+            q.values(&at)
+        }
+        None => Vec::new(),
+    };
     Ok(Variant {
         index,
         values: vary.iter().map(|v| values.values()[v.parameter]).collect(),
@@ -545,6 +614,7 @@ fn variant_with(
         peak_hz: am.frequency_hz,
         peak_apparent_mass: am.magnitude,
         transmissibility_peaks: peaks,
+        integrals,
         curves: Some(curves),
     })
 }
