@@ -133,6 +133,27 @@ pub struct PersonArgs {
     pub from_stature: Option<f64>,
 }
 
+/// An input PSD each variant's outputs are evaluated under (`sweep`,
+/// `sensitivity`): each output's a_w, and SEAT where it moves as the
+/// input does.
+#[derive(Debug, Args)]
+pub struct ExposureArgs {
+    /// The input's acceleration PSD: `F1-F2:G` (flat G (m/s²)²/Hz from F1
+    /// to F2 Hz) or a CSV file of `f_hz,psd` points (log–log interpolated).
+    /// Adds `<output>_a_w` (m/s² or rad/s²) and, for an output of the
+    /// input's own motion, `<output>_seat` to every variant.
+    #[arg(long, value_name = "PSD", conflicts_with = "input_class")]
+    pub psd: Option<String>,
+    /// The PSD of a seat-test input class instead (EN ISO 7096 EM1–EM9, EN
+    /// 13490 IT1–IT4, BS ISO 5007 AG1–AG3), in its band at its r.m.s.
+    #[arg(long, value_name = "CLASS")]
+    pub input_class: Option<String>,
+    /// One weighting for every output (Wb, Wc, Wd, We, Wf, Wj, Wk, Wm, Wh);
+    /// default Wk along an axis, We about one.
+    #[arg(long, value_name = "W")]
+    pub weighting: Option<String>,
+}
+
 #[derive(Debug, Args)]
 pub struct OutputArgs {
     /// Write to FILE instead of standard output (written whole or not at all;

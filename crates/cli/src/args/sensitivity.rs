@@ -67,6 +67,8 @@ pub struct SensitivityArgs {
     pub plot_output: String,
     #[command(flatten)]
     pub reference: super::PersonArgs,
+    #[command(flatten)]
+    pub exposure: super::ExposureArgs,
     /// Threads (default: every core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,

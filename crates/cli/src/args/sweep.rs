@@ -72,5 +72,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "X,Y", requires = "plot")]
     pub scatter: Option<String>,
     #[command(flatten)]
+    pub exposure: super::ExposureArgs,
+    #[command(flatten)]
     pub out: OutputArgs,
 }

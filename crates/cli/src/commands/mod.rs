@@ -7,6 +7,7 @@ mod fit;
 mod frf;
 mod inspect;
 mod modes;
+pub(crate) mod psd;
 mod references;
 pub mod report;
 mod scale;

@@ -216,3 +216,45 @@ fn sensitivity_errors() {
     with(&["--threads", "0"]).error_with(&["--threads 0"]);
     bodyvib(&["sensitivity", "seated7"]).error_with(&["--vary"]);
 }
+
+/// Under an input PSD the outputs' a_w and SEAT are outputs too. A body
+/// mass scaled with time held leaves seated7's transmissibilities, and so
+/// the head's a_w and SEAT, unchanged: they depend on the damping alone
+/// (its first and total indices 1, the body mass's total 0).
+#[test]
+fn a_w_and_seat_are_outputs_under_an_input_psd() {
+    let j = bodyvib(&[
+        "sensitivity",
+        "seated7",
+        "--vary",
+        "body_mass=normal(75,12)",
+        "--vary",
+        "ct3=0.5..2",
+        "--psd",
+        "0.5-20:0.1",
+        "--samples",
+        "1000",
+        "--bootstrap",
+        "0",
+        "--format",
+        "json",
+    ])
+    .json();
+    for name in ["head_vertical_a_w", "head_vertical_seat", "head_pitch_a_w"] {
+        let rows = j["outputs"][name]
+            .as_array()
+            .unwrap_or_else(|| panic!("{name}: {j}"));
+        let of = |input: &str| rows.iter().find(|r| r["input"] == input).unwrap();
+        let (c, m) = (of("ct3"), of("body_mass"));
+        assert!(
+            (c["first"].as_f64().unwrap() - 1.0).abs() < 0.05,
+            "{name}: {c}"
+        );
+        // Jansen's total estimator errs by its sampling error, about 1/√N.
+        assert!(
+            (c["total"].as_f64().unwrap() - 1.0).abs() < 0.06,
+            "{name}: {c}"
+        );
+        assert!(m["total"].as_f64().unwrap().abs() < 1e-9, "{name}: {m}");
+    }
+}

@@ -645,3 +645,123 @@ fn body_mass_and_stature_can_be_correlated() {
         "without a unit, so its dimension is unknown",
     ]);
 }
+
+/// `--psd` / `--input-class`: each output's a_w and, for the seat (a motion
+/// like the floor's), SEAT. The cushion preset's SEAT for a flat
+/// 0.05 (m/s²)²/Hz band over 1–20 Hz is 91.40 % (docs/simulation.md, where
+/// the simulated run agrees); a_w grows as √G and SEAT does not; a PSD file
+/// of the same band gives the same columns.
+#[test]
+fn a_w_and_seat_per_variant_follow_the_input_psd() {
+    let base = [
+        "sweep",
+        "seated7-on-cushion",
+        "--vary",
+        "kc=1..1",
+        "--samples",
+        "1",
+    ];
+    let with = |more: &[&str]| rows(&[&base[..], more].concat());
+    let flat = with(&["--psd", "1-20:0.05"]);
+    let tail: Vec<&str> = flat[0][flat[0].len() - 7..]
+        .iter()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(
+        tail,
+        [
+            "seat_vertical_a_w",
+            "seat_vertical_seat",
+            "cushion_deflection_a_w",
+            "cushion_deflection_seat",
+            "occupant.head_vertical_a_w",
+            "occupant.head_vertical_seat",
+            "occupant.head_pitch_a_w",
+        ]
+    );
+    let seat = column(&flat, "seat_vertical_seat")[0];
+    assert!((100.0 * seat - 91.40).abs() < 0.01, "{seat}");
+    let four = with(&["--psd", "1-20:0.2"]);
+    let ratio = column(&four, "seat_vertical_a_w")[0] / column(&flat, "seat_vertical_a_w")[0];
+    assert!((ratio - 2.0).abs() < 1e-12, "{ratio}");
+    assert!((column(&four, "seat_vertical_seat")[0] - seat).abs() < 1e-12);
+    let dir = crate::util::Dir::new();
+    let file = dir.write("band.csv", "f_hz,psd\n1,0.05\n20,0.05\n");
+    let from_file = with(&["--psd", file.to_str().unwrap()]);
+    assert_eq!(from_file, flat);
+    // Wk on every output instead of We on the pitch: only the pitch changes.
+    let wk = with(&["--psd", "1-20:0.05", "--weighting", "wk"]);
+    assert_eq!(
+        column(&wk, "seat_vertical_a_w"),
+        column(&flat, "seat_vertical_a_w")
+    );
+    assert_ne!(
+        column(&wk, "occupant.head_pitch_a_w"),
+        column(&flat, "occupant.head_pitch_a_w")
+    );
+    // A class's PSD: each a_w as `simulate --evaluate` predicts it (the
+    // 4000-point trapezoid rule on the model's frequency response).
+    let em6 = with(&["--input-class", "EM6"]);
+    let sim = bodyvib(&[
+        "simulate",
+        "seated7-on-cushion",
+        "--input-class",
+        "EM6",
+        "--duration",
+        "5",
+        "--evaluate",
+        "--format",
+        "json",
+    ])
+    .json();
+    let predicted = sim["evaluation"].as_array().unwrap();
+    for name in [
+        "seat_vertical",
+        "cushion_deflection",
+        "occupant.head_vertical",
+        "occupant.head_pitch",
+    ] {
+        let want = predicted
+            .iter()
+            .find(|e| e["signal"] == format!("{name}_acc"))
+            .unwrap()["a_w_predicted"]
+            .as_f64()
+            .unwrap();
+        let got = column(&em6, &format!("{name}_a_w"))[0];
+        assert!((got / want - 1.0).abs() < 1e-5, "{name}: {got} vs {want}");
+    }
+}
+
+#[test]
+fn exposure_errors() {
+    let base = [
+        "sweep",
+        "seated7",
+        "--vary",
+        "k1z=0.9..1.1",
+        "--samples",
+        "2",
+    ];
+    let with = |more: &[&str]| bodyvib(&[&base[..], more].concat());
+    with(&["--weighting", "wk"])
+        .error_with(&["--weighting: give the input's PSD too (--psd or --input-class)"]);
+    with(&["--psd", "1-20:1", "--weighting", "wq"]).error_with(&[
+        "--weighting: unknown weighting `wq` (weightings: Wb, Wc, Wd, We, Wf, Wj, Wk, Wm, Wh)",
+    ]);
+    with(&["--psd", "1-20"])
+        .error_with(&["--psd: `1-20` is neither F1-F2:G nor a file of `f_hz,psd` points"]);
+    with(&["--psd", "1-x:1"]).error_with(&["--psd: `x` in `1-x:1` is not a number"]);
+    with(&["--psd", "20-1:1"]).error_with(&["--psd: PSD frequencies must increase"]);
+    with(&["--input-class", "EM77"]).error_with(&["--input-class EM77: no such class"]);
+    with(&["--psd", "1-20:1", "--input-class", "EM6"]).error_with(&["--input-class"]);
+    let dir = crate::util::Dir::new();
+    let bad = dir.write("bad.csv", "f_hz,psd\n1;2\n");
+    with(&["--psd", bad.to_str().unwrap()]).error_with(&["line 2: expected `f_hz,psd`"]);
+    let big = dir.path().join("big.csv");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len((16 << 20) + 1)
+        .unwrap();
+    with(&["--psd", big.to_str().unwrap()])
+        .error_with(&["a PSD is a regular file of at most 16777216 bytes"]);
+}

@@ -79,7 +79,11 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     }
     let f = in_model(&args.model, grid(0.3, 20.0, args.points, Spacing::Log))?;
     let n_modes = super::undamped(&args.model, &sys)?.modes.len();
-    let sweep = Sweep::new(&model, &varied.vary, args.seed, &f)?.keep_curves(args.curves);
+    let mut sweep = Sweep::new(&model, &varied.vary, args.seed, &f)?.keep_curves(args.curves);
+    let exposure = super::sweep::exposure::build(&args.exposure, &sys)?;
+    if let Some(e) = &exposure {
+        sweep = sweep.with_quadrature(e.quadrature.clone())?;
+    }
     let mut names: Vec<String> = (1..=n_modes).map(|k| format!("f{k}_hz")).collect();
     names.extend([
         "apparent_mass_peak_hz".into(),
@@ -87,6 +91,9 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     ]);
     for (o, _) in sweep.outputs() {
         names.extend([format!("{o}_peak_hz"), format!("{o}_peak")]);
+    }
+    if let Some(e) = &exposure {
+        names.extend(super::sweep::exposure::names(e).into_iter().map(|(n, _)| n));
     }
     if args.plot.is_some() && !names.contains(&args.plot_output) {
         bail!(
@@ -116,7 +123,15 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
             block
                 .par_iter()
                 .enumerate()
-                .map(|(j, u)| evaluate(&sweep, &varied.vary, at + j, u, n_modes))
+                .map(|(j, u)| {
+                    evaluate(
+                        &sweep,
+                        &varied.vary,
+                        at + j,
+                        u,
+                        (n_modes, exposure.as_ref()),
+                    )
+                })
                 .collect::<Result<_>>()
         })?;
         for (j, e) in out.iter().enumerate() {
@@ -245,7 +260,7 @@ fn evaluate(
     vary: &[Vary],
     index: usize,
     u: &[f64],
-    modes: usize,
+    (modes, exposure): (usize, Option<&bodyvib_ride::population::Exposure>),
 ) -> Result<Evaluated> {
     let factors: Vec<f64> = vary
         .iter()
@@ -261,6 +276,9 @@ fn evaluate(
     scalars.extend([v.peak_hz, v.peak_apparent_mass]);
     for p in &v.transmissibility_peaks {
         scalars.extend([p.frequency_hz, p.magnitude]);
+    }
+    if let Some(e) = exposure {
+        super::sweep::exposure::values(e, &v, &mut scalars);
     }
     let curves = v.curves.map(|c| {
         let mut all = c.apparent_mass;

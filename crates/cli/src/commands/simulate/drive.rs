@@ -174,20 +174,7 @@ pub(super) fn synthetic(args: &SimulateArgs, psd_out: &mut Option<Psd>) -> Resul
         }));
     }
     if let Some(spec) = &args.random {
-        let psd = match spec.split_once(':') {
-            Some((band, g)) if band.contains('-') && !std::path::Path::new(spec).exists() => {
-                let (f1, f2) = band
-                    .split_once('-')
-                    .ok_or_else(|| anyhow!("--random: `{spec}` is not F1-F2:G"))?;
-                Psd::band(
-                    num(f1, "--random")?,
-                    num(f2, "--random")?,
-                    num(g, "--random")?,
-                )
-            }
-            _ => Psd::new(read_psd(spec)?),
-        }
-        .map_err(|e| anyhow!("--random: {e}"))?;
+        let psd = crate::commands::psd::parse("--random", spec)?;
         *psd_out = Some(psd.clone());
         return Ok(Some(Kind::Random {
             psd,
@@ -231,26 +218,4 @@ pub(super) fn road(
     Ok(Some(
         Profile::new(displacement, args.seed, fs).map_err(|e| anyhow!("--road: {e}"))?,
     ))
-}
-
-/// A PSD file: CSV with a header and `f_hz,psd` rows.
-pub(super) fn read_psd(path: &str) -> Result<Vec<(f64, f64)>> {
-    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("--random: {path}: {e}"))?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let (f, g) = line
-            .split_once(',')
-            .ok_or_else(|| anyhow!("--random: {path}: line {}: expected `f_hz,psd`", i + 1))?;
-        let parse = |s: &str| {
-            s.trim()
-                .parse::<f64>()
-                .map_err(|_| anyhow!("--random: {path}: line {}: `{s}` is not a number", i + 1))
-        };
-        out.push((parse(f)?, parse(g)?));
-    }
-    Ok(out)
 }

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 use super::{in_model, load};
 
 pub(crate) mod bands;
+pub(crate) mod exposure;
 mod table;
 pub(crate) mod vary;
 use crate::args::SweepArgs;
@@ -99,6 +100,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     if let Some(path) = &args.correlation {
         sweep = sweep.with_correlation(&correlation(path, &labels)?)?;
     }
+    let exposure = exposure::build(&args.exposure, &sys)?;
+    if let Some(e) = &exposure {
+        sweep = sweep.with_quadrature(e.quadrature.clone())?;
+    }
+    let exposed = exposure.as_ref().map(exposure::names).unwrap_or_default();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()?;
@@ -114,6 +120,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     for (name, _) in &outputs {
         write!(header, ",{name}_peak_hz,{name}_peak")?;
     }
+    for (name, _) in &exposed {
+        write!(header, ",{name}")?;
+    }
     header.push('\n');
     let mut plot = match &args.plot {
         Some(path) => {
@@ -124,6 +133,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             for (_, u) in &outputs {
                 units.extend([None, Some(u.clone())]);
             }
+            units.extend(exposed.iter().map(|(_, u)| Some(u.clone())));
             Some(sweep_plot(
                 header.trim_end(),
                 units,
@@ -182,8 +192,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                         if banding {
                             bands::push(&mut counts, &v, &mut scratch)?;
                         }
-                        let values = plotting.then(|| columns(&v, &varied, n_modes));
-                        rows.push((row(&v, &varied, n_modes), values));
+                        let values =
+                            plotting.then(|| columns(&v, &varied, n_modes, exposure.as_ref()));
+                        rows.push((row(&v, &varied, n_modes, exposure.as_ref()), values));
                         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                         if (d.is_multiple_of(64) || Some(d) == total)
                             && let Ok(mut p) = progress.lock()
@@ -259,12 +270,20 @@ fn sweep_plot(
 }
 
 /// A variant's values in the CSV's column order (after `variant`).
-fn columns(r: &Variant, varied: &[Column], n_modes: usize) -> Vec<f64> {
+fn columns(
+    r: &Variant,
+    varied: &[Column],
+    n_modes: usize,
+    exposure: Option<&bodyvib_ride::population::Exposure>,
+) -> Vec<f64> {
     let mut v: Vec<f64> = varied.iter().map(|c| c.value(r)).collect();
     v.extend((0..n_modes).map(|k| r.frequencies_hz.get(k).copied().unwrap_or(f64::NAN)));
     v.extend([r.peak_hz, r.peak_apparent_mass]);
     for p in &r.transmissibility_peaks {
         v.extend([p.frequency_hz, p.magnitude]);
+    }
+    if let Some(e) = exposure {
+        exposure::values(e, r, &mut v);
     }
     v
 }
@@ -321,7 +340,12 @@ impl Rows {
 /// peak, each number in its shortest form
 /// that reads back exactly (ryu; `format!` took a fifth of a 10 000-variant
 /// sweep).
-fn row(r: &Variant, varied: &[Column], n_modes: usize) -> String {
+fn row(
+    r: &Variant,
+    varied: &[Column],
+    n_modes: usize,
+    exposure: Option<&bodyvib_ride::population::Exposure>,
+) -> String {
     let mut line = String::with_capacity(24 * (varied.len() + n_modes + 3));
     let mut shortest = ryu::Buffer::new();
     let mut number = |line: &mut String, v: f64| {
@@ -347,6 +371,13 @@ fn row(r: &Variant, varied: &[Column], n_modes: usize) -> String {
     for p in &r.transmissibility_peaks {
         number(&mut line, p.frequency_hz);
         number(&mut line, p.magnitude);
+    }
+    if let Some(e) = exposure {
+        let mut values = Vec::with_capacity(2 * e.columns.len());
+        exposure::values(e, r, &mut values);
+        for v in values {
+            number(&mut line, v);
+        }
     }
     line.push('\n');
     line
