@@ -53,6 +53,12 @@ pub struct SweepArgs {
     /// 0.39 % of the exact order statistic.
     #[arg(long, value_name = "FILE.csv")]
     pub bands: Option<std::path::PathBuf>,
+    /// Write every variant's whole curves to FILE.csv: one row per variant
+    /// and grid frequency, columns `variant`, `f_hz`, `apparent_mass` (kg)
+    /// and each output's transmissibility magnitude, streamed as the rows
+    /// are (at most 2²⁷ rows).
+    #[arg(long, value_name = "FILE.csv")]
+    pub curves: Option<std::path::PathBuf>,
     /// The percentiles of `--bands` and of the figure's bands, each in
     /// [0, 100] (numpy's linear rank convention).
     #[arg(

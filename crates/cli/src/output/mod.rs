@@ -1,6 +1,7 @@
 //! Where results go: standard output, or a file written whole or not at all.
 
 mod pending;
+pub mod rows;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -765,3 +765,81 @@ fn exposure_errors() {
     with(&["--psd", big.to_str().unwrap()])
         .error_with(&["a PSD is a regular file of at most 16777216 bytes"]);
 }
+
+/// `--curves`: one row per variant and frequency, each the magnitude the
+/// general frequency response (modal superposition) gives for the model with
+/// that variant's values; bounded before it starts.
+#[test]
+fn whole_curves_are_each_variants_frequency_response() {
+    let dir = crate::util::Dir::new();
+    let table = dir.write("v.csv", "k1z,c1z\n121300,47\n60000,400\n");
+    let path = dir.path().join("curves.csv");
+    bodyvib(&[
+        "sweep",
+        "seated7",
+        "--variants",
+        table.to_str().unwrap(),
+        "--points",
+        "30",
+        "--curves",
+        path.to_str().unwrap(),
+    ])
+    .ok();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "variant,f_hz,apparent_mass,head_vertical,head_pitch"
+    );
+    assert_eq!(lines.len(), 1 + 2 * 30);
+    let model = bodyvib_core::presets::load("seated7").unwrap();
+    for (k, (k1z, c1z)) in [(121300.0, 47.0), (60000.0, 400.0)].iter().enumerate() {
+        let mut f = vec![1.0; model.parameters.len()];
+        let v = model.parameter_values().unwrap();
+        for (name, value) in [("k1z", k1z), ("c1z", c1z)] {
+            let i = model
+                .parameters
+                .iter()
+                .position(|p| p.name == name)
+                .unwrap();
+            f[i] = value / v.values()[i];
+        }
+        let sys = model
+            .assemble_with(&model.parameter_values_scaled(&f).unwrap())
+            .unwrap();
+        let rows: Vec<Vec<f64>> = lines[1 + 30 * k..1 + 30 * (k + 1)]
+            .iter()
+            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            .collect();
+        assert!(rows.iter().all(|r| r[0] == k as f64));
+        let grid: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+        let r = bodyvib_core::frf::frequency_response(
+            &sys,
+            &bodyvib_core::frf::Excitation::Input("seat".into()),
+            &grid,
+        )
+        .unwrap();
+        let am = r.apparent_mass();
+        for (i, row) in rows.iter().enumerate() {
+            let want = [
+                am[i].norm(),
+                r.outputs[0].values[i].norm(),
+                r.outputs[1].values[i].norm(),
+            ];
+            for (got, want) in row[2..].iter().zip(want) {
+                assert!(
+                    (got / want - 1.0).abs() < 1e-9,
+                    "variant {k} at {} Hz: {got} vs {want}",
+                    row[1]
+                );
+            }
+        }
+    }
+    let base = ["sweep", "seated7", "--vary", "k1z=0.9..1.1"];
+    let with = |more: &[&str]| bodyvib(&[&base[..], more].concat());
+    with(&["--samples", "1000000", "--curves", path.to_str().unwrap()])
+        .error_with(&["--curves: 1000000 variants on 200 frequencies are more than the 134217728 rows a curves file takes"]);
+    with(&["--curves", "-"])
+        .error_with(&["--curves -: give a file (the sweep's rows go to standard output)"]);
+    with(&["--curves", "/no/such/folder/c.csv"]).error_with(&["/no/such/folder"]);
+}

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 use super::{in_model, load};
 
 pub(crate) mod bands;
+mod curves;
 pub(crate) mod exposure;
 mod table;
 pub(crate) mod vary;
@@ -27,6 +28,10 @@ pub const MAX_SAMPLES: usize = 1_000_000_000;
 /// Variants computed in parallel, then written in order, at a time: the
 /// rows in memory do not grow with `--samples`.
 const CHUNK: usize = 1 << 14;
+
+/// The chunk when whole curves are written: their text (about 16 kB a
+/// variant on 200 points) is held for a chunk at a time.
+const CHUNK_CURVES: usize = 1 << 10;
 
 /// The fewest variants a thread takes at a time (each part's bands are
 /// merged once).
@@ -90,7 +95,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     let f = in_model(&args.model, grid(0.3, 20.0, args.points, Spacing::Log))?;
     let n_modes = super::undamped(&args.model, &sys)?.modes.len();
-    let mut sweep = Sweep::new(&model, &vary, args.seed, &f)?.keep_curves(banding);
+    let mut sweep =
+        Sweep::new(&model, &vary, args.seed, &f)?.keep_curves(banding || args.curves.is_some());
     let outputs = sweep.outputs().to_vec();
     let series = if banding {
         (1 + outputs.len()) * f.len()
@@ -144,13 +150,24 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
         None => None,
     };
+    let writing_curves = args.curves.is_some();
+    let chunk = if writing_curves { CHUNK_CURVES } else { CHUNK };
     // A table's first rows are read (and checked) before anything is
     // written, so that a bad table writes nothing.
     let mut first = match table.as_mut() {
-        Some(t) => Some(t.chunk(CHUNK)?),
+        Some(t) => Some(t.chunk(chunk)?),
         None => None,
     };
-    let mut out = Rows::open(args.out.output.as_deref())?;
+    let mut curves = match &args.curves {
+        Some(path) => Some(curves::CurvesFile::open(
+            path,
+            &outputs,
+            table.is_none().then_some(args.samples),
+            f.len(),
+        )?),
+        None => None,
+    };
+    let mut out = crate::output::rows::Rows::open(args.out.output.as_deref())?;
     out.write(&header)?;
     let plotting = plot.is_some();
     let done = AtomicU64::new(0);
@@ -162,12 +179,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         // The next chunk: rows of the table, or the next indices' factors.
         let given = match (first.take(), table.as_mut()) {
             (Some(rows), _) => Some(rows),
-            (None, Some(t)) => Some(t.chunk(CHUNK)?),
+            (None, Some(t)) => Some(t.chunk(chunk)?),
             (None, None) => None,
         };
         let end = match &given {
             Some(rows) => start + rows.len(),
-            None => (start + CHUNK).min(args.samples),
+            None => (start + chunk).min(args.samples),
         };
         if end == start {
             break;
@@ -194,7 +211,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                         }
                         let values =
                             plotting.then(|| columns(&v, &varied, n_modes, exposure.as_ref()));
-                        rows.push((row(&v, &varied, n_modes, exposure.as_ref()), values));
+                        let text = row(&v, &varied, n_modes, exposure.as_ref());
+                        let curve = writing_curves.then(|| curves::format(&v, &f));
+                        rows.push((text, values, curve));
                         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                         if (d.is_multiple_of(64) || Some(d) == total)
                             && let Ok(mut p) = progress.lock()
@@ -211,8 +230,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 })
         })?;
         gathered.merge(&part)?;
-        for (r, values) in &rows {
+        for (r, values, curve) in &rows {
             out.write(r)?;
+            if let (Some(c), Some(text)) = (curves.as_mut(), curve) {
+                c.write(text, f.len())?;
+            }
             if let (Some(p), Some(v)) = (plot.as_mut(), values) {
                 p.push(v);
             }
@@ -230,6 +252,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     if let (Some(p), Some(path)) = (&plot, &args.plot) {
         crate::figures::write(path, &p.figure(&args.model, start, table.as_ref()))?;
+    }
+    if let Some(c) = curves {
+        c.finish()?;
     }
     out.finish()
 }
@@ -286,53 +311,6 @@ fn columns(
         exposure::values(e, r, &mut v);
     }
     v
-}
-
-/// Where the rows go, as they are made: standard output, or a file that
-/// appears whole or not at all.
-enum Rows {
-    Stdout(std::io::BufWriter<std::io::Stdout>),
-    File(crate::output::Streamed, std::io::BufWriter<std::fs::File>),
-}
-
-impl Rows {
-    fn open(path: Option<&std::path::Path>) -> Result<Rows> {
-        Ok(match path.filter(|p| p.as_os_str() != "-") {
-            None => Rows::Stdout(std::io::BufWriter::new(std::io::stdout())),
-            Some(p) => {
-                let (guard, file) = crate::output::Streamed::create(p)?;
-                Rows::File(guard, file)
-            }
-        })
-    }
-
-    fn write(&mut self, text: &str) -> Result<()> {
-        use std::io::Write as _;
-        match self {
-            Rows::Stdout(w) => w.write_all(text.as_bytes())?,
-            Rows::File(guard, w) => {
-                let path = guard.path().display().to_string();
-                w.write_all(text.as_bytes())
-                    .map_err(|e| anyhow!("{path}: cannot write: {e}"))?
-            }
-        }
-        Ok(())
-    }
-
-    fn finish(self) -> Result<()> {
-        use std::io::Write as _;
-        match self {
-            Rows::Stdout(mut w) => w.flush()?,
-            Rows::File(guard, mut w) => {
-                let path = guard.path().display().to_string();
-                w.flush()
-                    .map_err(|e| anyhow!("{path}: cannot write: {e}"))?;
-                drop(w);
-                guard.commit()?;
-            }
-        }
-        Ok(())
-    }
 }
 
 /// One CSV row: the index, the varied parameters' values, the natural
