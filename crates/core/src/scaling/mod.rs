@@ -31,8 +31,10 @@
 
 pub mod dimension;
 mod part;
+mod people;
 
 pub use part::{Plan, Planned, Quantity, plan, reference, sweep_varies};
+pub use people::People;
 
 use dimension::Dimension;
 use serde::{Deserialize, Serialize};
@@ -180,6 +182,12 @@ pub enum ScaleError {
         lo: f64,
         /// Greatest.
         hi: f64,
+    },
+    /// A person's quantity drawn, and no parameter has its dimension.
+    #[error("no parameter of the model has a unit of {dimension}")]
+    NothingScales {
+        /// `mass` or `length`.
+        dimension: &'static str,
     },
     /// No attachment of that prefix.
     #[error("the model has no attached part `{prefix}` (parts: {})", if .available.is_empty() { "none".to_string() } else { .available.join(", ") })]

@@ -106,6 +106,38 @@ pub enum Quantity {
     Stature,
 }
 
+impl Quantity {
+    /// Its name in a sweep: `body_mass` or `stature`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::BodyMass => "body_mass",
+            Quantity::Stature => "stature",
+        }
+    }
+
+    /// Its unit: `kg` or `m`.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Quantity::BodyMass => "kg",
+            Quantity::Stature => "m",
+        }
+    }
+
+    /// The quantity `name` names (`body_mass`, `stature`), if any.
+    ///
+    /// # Example
+    /// ```
+    /// use bodyvib_core::scaling::Quantity;
+    /// assert_eq!(Quantity::parse("stature"), Some(Quantity::Stature));
+    /// assert_eq!(Quantity::parse("k1z"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Quantity> {
+        [Quantity::BodyMass, Quantity::Stature]
+            .into_iter()
+            .find(|q| q.name() == name)
+    }
+}
+
 /// The variations of a sweep that draw `quantity` from `values` (in kg or
 /// m) for the person `reference` stands for: one [`crate::sweep::Vary`] on
 /// draw `draw` for each parameter of `plan` that scales with it, with the

@@ -14,10 +14,12 @@
 
 mod affine;
 pub mod bands;
+mod column;
 pub mod distribution;
 mod fast;
 pub mod quadrature;
 
+pub use column::Column;
 pub use distribution::Distribution;
 pub use quadrature::{Integral, Quadrature};
 

@@ -5,8 +5,9 @@
 
 use anyhow::{Result, anyhow, bail};
 use bodyvib_core::Model;
-use bodyvib_core::scaling::{self, Person, Quantity};
-use bodyvib_core::sweep::{Variant, Vary};
+use bodyvib_core::scaling::{self, People, Person, Quantity};
+pub(crate) use bodyvib_core::sweep::Column;
+use bodyvib_core::sweep::Vary;
 
 /// What a sweep varies, and how its rows show it.
 pub(crate) struct Varied {
@@ -19,68 +20,6 @@ pub(crate) struct Varied {
     pub columns: Vec<Column>,
 }
 
-/// A column of varied values.
-pub(crate) enum Column {
-    /// The value (SI) of a [`Vary`]'s parameter.
-    Parameter {
-        /// The index of the [`Vary`].
-        vary: usize,
-    },
-    /// A person's body mass (kg) or stature (m): the model's times the
-    /// ratio, which is a [`Vary`]'s factor to the power 1 / its power.
-    Person {
-        /// `body_mass` or `stature`.
-        name: &'static str,
-        /// `kg` or `m`.
-        unit: &'static str,
-        /// The index of the [`Vary`].
-        vary: usize,
-        /// Its power.
-        power: i32,
-        /// The model's value.
-        reference: f64,
-    },
-}
-
-impl Column {
-    /// The header's name.
-    pub fn name(&self, model: &Model, vary: &[Vary]) -> String {
-        match self {
-            Column::Parameter { vary: k } => model.parameters[vary[*k].parameter].name.clone(),
-            Column::Person { name, .. } => (*name).to_string(),
-        }
-    }
-
-    /// Its unit, where known.
-    pub fn unit(&self, model: &Model, vary: &[Vary]) -> Option<String> {
-        match self {
-            Column::Parameter { vary: k } => model.parameters[vary[*k].parameter].info.unit.clone(),
-            Column::Person { unit, .. } => Some((*unit).to_string()),
-        }
-    }
-
-    /// Its value in variant `v`.
-    pub fn value(&self, v: &Variant) -> f64 {
-        match *self {
-            Column::Parameter { vary } => v.values.get(vary).copied().unwrap_or(f64::NAN),
-            Column::Person {
-                vary,
-                power,
-                reference,
-                ..
-            } => {
-                let f = v.factors.get(vary).copied().unwrap_or(f64::NAN);
-                reference
-                    * if power == 1 {
-                        f
-                    } else {
-                        f.powf(1.0 / f64::from(power))
-                    }
-            }
-        }
-    }
-}
-
 /// The part a person's draws scale: `given`, else `occupant` when the
 /// model attaches one, else the whole model.
 pub(crate) fn person_part<'a>(model: &Model, given: Option<&'a str>) -> Option<&'a str> {
@@ -90,9 +29,6 @@ pub(crate) fn person_part<'a>(model: &Model, given: Option<&'a str>) -> Option<&
             .then_some("occupant")
     })
 }
-
-/// The person draws' names.
-const PERSON: [&str; 2] = ["body_mass", "stature"];
 
 /// Every `--vary` spec, in order, with the person the model (its part
 /// `part`) stands for from `from` or its file (a person's draws need it).
@@ -107,67 +43,54 @@ pub(crate) fn build(
         labels: Vec::new(),
         columns: Vec::new(),
     };
-    let is_person = |model: &Model, name: &str| {
-        PERSON.contains(&name) && !model.parameter_names().iter().any(|n| n == name)
+    // A person's quantity, unless the model has a parameter of that name.
+    let person_of = |model: &Model, name: &str| {
+        Quantity::parse(name).filter(|_| !model.parameter_names().iter().any(|n| n == name))
     };
-    let names: Vec<&str> = specs
-        .iter()
-        .map(|s| s.split_once('=').map_or(s.as_str(), |(n, _)| n.trim()))
-        .collect();
-    // The person's scaling, planned once.
-    let mut person: Option<(scaling::Plan, Person)> = None;
-    if names.iter().any(|n| is_person(model, n)) {
-        let scaling_error = |e: scaling::ScaleError| {
-            let hint = match e {
-                scaling::ScaleError::NoStature { .. } => ", or give --from-stature M",
-                scaling::ScaleError::NoStaticMass { .. } => ": give --from-mass KG",
-                _ => "",
-            };
-            anyhow!(
-                "--vary {}: {e}{hint}",
-                names.iter().find(|n| is_person(model, n)).unwrap_or(&"")
-            )
-        };
-        let stature = names.iter().any(|n| *n == "stature" && is_person(model, n));
-        let plan = scaling::plan(model, part).map_err(scaling_error)?;
-        let (reference, _) =
-            scaling::reference(model, part, from, stature).map_err(scaling_error)?;
-        *model = plan.model.clone();
-        person = Some((plan, reference));
-    }
-    // Parameters varied outside a person's draws, to refuse repeats.
-    let mut own: Vec<usize> = Vec::new();
-    for (spec, name) in specs.iter().zip(&names) {
-        let Some((_, dist)) = spec.split_once('=') else {
+    let mut parsed = Vec::with_capacity(specs.len());
+    for spec in specs {
+        let Some((name, dist)) = spec.split_once('=') else {
             bail!(
                 "--vary {spec}: expected NAME=DISTRIBUTION, e.g. k1z=0.8..1.2 or group:masses=lognormal(1,0.15)"
             );
         };
         let distribution = bodyvib_core::sweep::distribution::parse(dist)
             .map_err(|e| anyhow!("--vary {spec}: {e}"))?;
+        parsed.push((
+            spec,
+            name.trim(),
+            person_of(model, name.trim()),
+            distribution,
+        ));
+    }
+    // The person's scaling, planned once.
+    let first_person = parsed.iter().find(|p| p.2.is_some());
+    let scaling_error = |name: &str, e: scaling::ScaleError| {
+        let hint = match e {
+            scaling::ScaleError::NoStature { .. } => ", or give --from-stature M",
+            scaling::ScaleError::NoStaticMass { .. } => ": give --from-mass KG",
+            _ => "",
+        };
+        anyhow!("--vary {name}: {e}{hint}")
+    };
+    let people = match first_person {
+        Some((_, name, _, _)) => {
+            let stature = parsed.iter().any(|p| p.2 == Some(Quantity::Stature));
+            Some(People::new(model, part, from, stature).map_err(|e| scaling_error(name, e))?)
+        }
+        None => None,
+    };
+    // Parameters varied outside a person's draws, to refuse repeats.
+    let mut own: Vec<usize> = Vec::new();
+    for (spec, name, person, distribution) in parsed {
         let draw = out.labels.len();
-        if let (true, Some((plan, reference))) = (is_person(model, name), &person) {
-            let (quantity, unit, value) = if *name == "body_mass" {
-                (Quantity::BodyMass, "kg", reference.body_mass_kg)
-            } else {
-                (Quantity::Stature, "m", reference.stature_m)
-            };
-            let Some(v) = scaling::sweep_varies(plan, quantity, distribution, reference, draw)
-            else {
-                bail!(
-                    "--vary {spec}: no parameter of the model has a unit of {}",
-                    if unit == "kg" { "mass" } else { "length" }
-                );
-            };
-            out.columns.push(Column::Person {
-                name: if unit == "kg" { "body_mass" } else { "stature" },
-                unit,
-                vary: out.vary.len(),
-                power: v[0].power,
-                reference: value.unwrap_or(f64::NAN),
-            });
+        if let (Some(quantity), Some(people)) = (person, &people) {
+            let (v, column) = people
+                .draw(quantity, distribution, draw, out.vary.len())
+                .map_err(|e| scaling_error(spec, e))?;
+            out.columns.push(column);
             out.vary.extend(v);
-            out.labels.push((*name).to_string());
+            out.labels.push(name.to_string());
             continue;
         }
         let members = parameters(model, spec, name)?;
