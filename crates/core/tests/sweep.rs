@@ -481,3 +481,15 @@ fn a_quadrature_that_does_not_fit_is_refused() {
         .unwrap_err();
     assert!(err.to_string().starts_with("sweep: quadrature: "), "{err}");
 }
+
+#[test]
+fn percentiles_are_checked() {
+    use bodyvib_core::sweep::band_table::check_percentiles;
+    let why = |p: &[f64]| check_percentiles(p).unwrap_err().to_string();
+    assert_eq!(why(&[]), "give 1 to 99 percentiles");
+    assert_eq!(why(&[1.0; 100]), "give 1 to 99 percentiles");
+    assert_eq!(why(&[5.0, f64::NAN]), "NaN is not a percentile in [0, 100]");
+    assert_eq!(why(&[-1.0]), "-1 is not a percentile in [0, 100]");
+    assert_eq!(why(&[50.0, 50.0]), "50 is given twice");
+    assert!(check_percentiles(&[0.0, 2.5, 100.0]).is_ok());
+}

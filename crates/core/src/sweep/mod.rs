@@ -13,6 +13,7 @@
 //! evaluates every expression and runs the full analyses.
 
 mod affine;
+pub mod band_table;
 pub mod bands;
 mod column;
 pub mod distribution;

@@ -247,7 +247,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     drop(progress);
     let table = banding.then(|| bands::Table::new(&outputs, &f, &gathered, &args.percentiles));
     if let (Some(t), Some(path)) = (&table, &args.bands) {
-        crate::output::write_atomic(path, t.csv().as_bytes())
+        crate::output::write_atomic(path, bands::csv(t).as_bytes())
             .map_err(|e| anyhow!("{}: cannot write: {e}", path.display()))?;
     }
     if let (Some(p), Some(path)) = (&plot, &args.plot) {
