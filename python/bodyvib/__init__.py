@@ -203,6 +203,13 @@ def sweep(
     points: int = 200,
     start: int = 0,
     threads: Optional[int] = None,
+    part: Optional[str] = None,
+    from_mass: Optional[float] = None,
+    from_stature: Optional[float] = None,
+    psd: Optional[Tuple[Any, Any]] = None,
+    input_class: Optional[str] = None,
+    weighting: Optional[str] = None,
+    percentiles: Optional[Sequence[float]] = None,
     as_frame: Optional[bool] = None,
 ):
     """Variants ``start .. start + samples`` of ``model``, each varied
@@ -211,15 +218,37 @@ def sweep(
     uniform in ``(lo, hi)`` for a pair, or any distribution the command line
     takes, as a string (``"normal(1, 0.1)"``, ``"lognormal(1, 0.15)"`` with
     the factor's mean and standard deviation, ``"truncnormal(1, 0.2, 0.8,
-    1.4)"``, ``"0.8..1.2"``): per variant the parameters' values, the elastic
-    natural frequencies ``f1_hz`` … and the apparent-mass peak on a
-    ``points``-point log grid over 0.3–20 Hz — the columns of
-    ``bodyvib sweep``. Variant i draws from its own stream of ``seed``, so
-    any partition into batches (``start``) gives the same rows.
+    1.4)"``, ``"0.8..1.2"``). ``"body_mass"`` (kg) and ``"stature"`` (m)
+    vary the person the model (its ``occupant``, or ``part``) stands for, as
+    ``bodyvib scale`` scales it: ``{"body_mass": "normal(75, 12)"}``; the
+    model's own body mass and stature come from its file's ``[subject]``,
+    or ``from_mass`` / ``from_stature``.
+
+    Per variant: the varied values, the elastic natural frequencies
+    ``f1_hz`` …, the apparent-mass peak and each output's transmissibility
+    peak (interpolated between the ``points``-point log grid's points over
+    0.3–20 Hz) — the columns of ``bodyvib sweep``. With an input ``psd``
+    (a pair of arrays: frequencies in Hz and acceleration PSD in
+    (m/s²)²/Hz, log–log interpolated) or an ``input_class`` (``"EM6"``):
+    each output's ``<output>_a_w`` (weighted by ``weighting``, default Wk
+    along an axis and We about one) and, for one of the input's own
+    motion, ``<output>_seat``. Variant i draws from its own stream of
+    ``seed``, so any partition into batches (``start``) gives the same rows.
 
     Returns a pandas DataFrame when pandas is installed (or
-    ``as_frame=True``), else a dict of numpy arrays."""
-    columns = _native.sweep(model, dict(vary), samples, seed, points, start, threads)
+    ``as_frame=True``), else a dict of numpy arrays. With ``percentiles``
+    (``(5, 50, 95)``) it returns ``(rows, bands)``: the bands are the
+    percentiles of each response magnitude per frequency, columns ``f_hz``,
+    ``apparent_mass_p5`` … and ``<output>_p5`` … as ``sweep --bands``
+    writes them (each within 0.39 % of the exact order statistic)."""
+    if psd is not None:
+        frequency_hz, level = psd
+        psd = ([float(x) for x in frequency_hz], [float(x) for x in level])
+    columns, bands = _native.sweep(
+        model, dict(vary), samples, seed, points, start, threads, part, from_mass,
+        from_stature, psd, input_class, weighting,
+        None if percentiles is None else [float(p) for p in percentiles],
+    )
     if as_frame is None:
         try:
             import pandas  # noqa: F401, PLC0415
@@ -227,11 +256,12 @@ def sweep(
             as_frame = False
         else:
             as_frame = True
-    if not as_frame:
-        return columns
-    import pandas as pd  # noqa: PLC0415
+    if as_frame:
+        import pandas as pd  # noqa: PLC0415
 
-    return pd.DataFrame(columns)
+        columns = pd.DataFrame(columns)
+        bands = None if bands is None else pd.DataFrame(bands)
+    return columns if percentiles is None else (columns, bands)
 
 
 def fit(

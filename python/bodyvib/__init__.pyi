@@ -294,48 +294,51 @@ def evaluate_file(
 @overload
 def sweep(
     model: Model,
-    vary: Mapping[str, tuple[float, float]],
+    vary: Mapping[str, tuple[float, float] | str],
     samples: int,
     *,
     seed: int = 0,
     points: int = 200,
     start: int = 0,
     threads: int | None = None,
-    as_frame: Literal[True],
-) -> pd.DataFrame:
-    """Variants ``start .. start + samples`` of ``model``, each varied parameter times a
-    uniform factor in ``(lo, hi)``: values (SI), natural frequencies ``f1_hz`` …, apparent-mass
-    peak (Hz, kg). A DataFrame with pandas, else a dict of arrays. Raises ValueError, ModelError, AnalysisError."""
-@overload
-def sweep(
-    model: Model,
-    vary: Mapping[str, tuple[float, float]],
-    samples: int,
-    *,
-    seed: int = 0,
-    points: int = 200,
-    start: int = 0,
-    threads: int | None = None,
-    as_frame: Literal[False],
-) -> dict[str, npt.NDArray[Any]]:
-    """Variants ``start .. start + samples`` of ``model``, each varied parameter times a
-    uniform factor in ``(lo, hi)``: values (SI), natural frequencies ``f1_hz`` …, apparent-mass
-    peak (Hz, kg). A DataFrame with pandas, else a dict of arrays. Raises ValueError, ModelError, AnalysisError."""
-@overload
-def sweep(
-    model: Model,
-    vary: Mapping[str, tuple[float, float]],
-    samples: int,
-    *,
-    seed: int = 0,
-    points: int = 200,
-    start: int = 0,
-    threads: int | None = None,
-    as_frame: None = None,
+    part: str | None = None,
+    from_mass: float | None = None,
+    from_stature: float | None = None,
+    psd: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
+    input_class: str | None = None,
+    weighting: str | None = None,
+    percentiles: None = None,
+    as_frame: bool | None = None,
 ) -> pd.DataFrame | dict[str, npt.NDArray[Any]]:
-    """Variants ``start .. start + samples`` of ``model``, each varied parameter times a
-    uniform factor in ``(lo, hi)``: values (SI), natural frequencies ``f1_hz`` …, apparent-mass
-    peak (Hz, kg). A DataFrame with pandas, else a dict of arrays. Raises ValueError, ModelError, AnalysisError."""
+    """Variants ``start .. start + samples`` of ``model``, each varied parameter (or a person's
+    ``body_mass`` / ``stature``) times a factor of a pair ``(lo, hi)`` or a distribution string:
+    values (SI), natural frequencies ``f1_hz`` …, apparent-mass and output peaks, and with ``psd``
+    or ``input_class`` each output's ``_a_w`` and ``_seat``. With ``percentiles``, ``(rows, bands)``.
+    A DataFrame with pandas, else a dict of arrays. Raises ValueError, ModelError, AnalysisError."""
+@overload
+def sweep(
+    model: Model,
+    vary: Mapping[str, tuple[float, float] | str],
+    samples: int,
+    *,
+    seed: int = 0,
+    points: int = 200,
+    start: int = 0,
+    threads: int | None = None,
+    part: str | None = None,
+    from_mass: float | None = None,
+    from_stature: float | None = None,
+    psd: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
+    input_class: str | None = None,
+    weighting: str | None = None,
+    percentiles: Sequence[float],
+    as_frame: bool | None = None,
+) -> tuple[pd.DataFrame | dict[str, npt.NDArray[Any]], pd.DataFrame | dict[str, npt.NDArray[Any]]]:
+    """Variants ``start .. start + samples`` of ``model``, each varied parameter (or a person's
+    ``body_mass`` / ``stature``) times a factor of a pair ``(lo, hi)`` or a distribution string:
+    values (SI), natural frequencies ``f1_hz`` …, apparent-mass and output peaks, and with ``psd``
+    or ``input_class`` each output's ``_a_w`` and ``_seat``. With ``percentiles``, ``(rows, bands)``.
+    A DataFrame with pandas, else a dict of arrays. Raises ValueError, ModelError, AnalysisError."""
 def fit(
     model: Model,
     targets: Sequence[str | os.PathLike[str] | Mapping[str, Any]],

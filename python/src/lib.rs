@@ -22,6 +22,7 @@ mod shock;
 mod simulate;
 mod sweep;
 mod system;
+mod vary;
 
 use pyo3::prelude::*;
 

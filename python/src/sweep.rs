@@ -5,27 +5,36 @@
 //! are the same rows whichever batch computes them.
 
 use bodyvib_core::frf::{Spacing, grid};
-use bodyvib_core::sweep::{Distribution, Sweep, Vary};
+use bodyvib_core::scaling::Person;
+use bodyvib_core::sim::signal::Psd;
+use bodyvib_core::sweep::band_table::{BandTable, check_percentiles, push_curves};
+use bodyvib_core::sweep::bands::Bands;
+use bodyvib_core::sweep::{Sweep, SweepError, Variant};
+use bodyvib_exposure::Weighting;
+use bodyvib_ride::population::Exposure;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
 
 use crate::arrays::floats;
 use crate::errors;
 use crate::model::PyModel;
-use crate::names::{named, pair};
 
 /// The most values (variants × columns) one call returns: 2 GiB of f64.
 pub const MAX_VALUES: usize = 1 << 28;
+
+/// The most points an input PSD may have.
+pub const MAX_PSD_POINTS: usize = 1 << 20;
 
 /// Variants computed in parallel, then moved into the columns, at a time
 /// (as the command line's sweep).
 const CHUNK: usize = 1 << 14;
 
-/// Variants `start .. start + samples` of `model`, as a dict of columns
-/// (see the Python `bodyvib.sweep`).
+/// Variants `start .. start + samples` of `model`, as a dict of columns,
+/// and with `percentiles` the dict of their bands (see the Python
+/// `bodyvib.sweep`).
 #[pyfunction]
-#[pyo3(signature = (model, vary, samples, seed = 0, points = 200, start = 0, threads = None))]
+#[pyo3(signature = (model, vary, samples, seed = 0, points = 200, start = 0, threads = None, part = None, from_mass = None, from_stature = None, psd = None, input_class = None, weighting = None, percentiles = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -36,41 +45,20 @@ pub fn sweep<'py>(
     points: usize,
     start: usize,
     threads: Option<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
+    part: Option<String>,
+    from_mass: Option<f64>,
+    from_stature: Option<f64>,
+    psd: Option<(Vec<f64>, Vec<f64>)>,
+    input_class: Option<String>,
+    weighting: Option<String>,
+    percentiles: Option<Vec<f64>>,
+) -> PyResult<Bound<'py, PyTuple>> {
     let mut m = (*model.get().model).clone();
-    let mut varied: Vec<Vary> = Vec::new();
-    for (k, v) in vary.iter() {
-        let name: String = k
-            .extract()
-            .map_err(|_| errors::value("vary: the keys must be parameter names"))?;
-        // A pair (lo, hi) is a uniform factor; a string any distribution
-        // the command line takes (`"lognormal(1, 0.15)"`).
-        let distribution = match (pair(&v), v.extract::<String>()) {
-            (Some((lo, hi)), _) => Distribution::Uniform { lo, hi },
-            (None, Ok(text)) => bodyvib_core::sweep::distribution::parse(&text)
-                .map_err(|e| errors::value(format!("vary: {name}: {e}")))?,
-            (None, Err(_)) => {
-                return Err(errors::value(format!(
-                    "vary: {name}: expected a pair of factors (lo, hi) or a distribution such as \"lognormal(1, 0.15)\""
-                )));
-            }
-        };
-        for parameter in named(&mut m, "vary", &name)? {
-            if varied.iter().any(|w| w.parameter == parameter) {
-                return Err(errors::value(format!(
-                    "vary: parameter `{}` is varied twice",
-                    m.parameters[parameter].name
-                )));
-            }
-            let draw = varied.len();
-            varied.push(Vary {
-                power: 1,
-                parameter,
-                distribution,
-                draw,
-            });
-        }
-    }
+    let from = Person {
+        body_mass_kg: from_mass,
+        stature_m: from_stature,
+    };
+    let varied = crate::vary::read(&mut m, vary, part.as_deref(), from)?;
     if samples == 0 {
         return Err(errors::value("samples: ask for at least one variant"));
     }
@@ -82,15 +70,22 @@ pub fn sweep<'py>(
             "start + samples: beyond the variants' numbering (2^63)",
         ));
     }
+    if let Some(p) = &percentiles {
+        check_percentiles(p).map_err(|e| errors::value(format!("percentiles: {e}")))?;
+    }
     let f =
         grid(0.3, 20.0, points, Spacing::Log).map_err(|e| errors::value(format!("points: {e}")))?;
     let base = model.get().system(py)?;
+    let exposure = exposure(&base, psd, input_class.as_deref(), weighting.as_deref())?;
     let n_modes = py
         .detach(|| bodyvib_core::modal::undamped_modes(&base))
         .map_err(|e| errors::analysis(&e))?
         .modes
         .len();
-    let width = 1 + varied.len() + n_modes + 2 + 2 * base.outputs.len();
+    let exposed = exposure.as_ref().map_or(0, |e| {
+        e.columns.iter().map(|c| 1 + usize::from(c.seat)).sum()
+    });
+    let width = 1 + varied.columns.len() + n_modes + 2 + 2 * base.outputs.len() + exposed;
     if samples.saturating_mul(width) > MAX_VALUES {
         return Err(errors::value(format!(
             "samples: {samples} variants of {width} columns are more than the {MAX_VALUES} values one call returns; sweep in batches (start=…)"
@@ -105,53 +100,77 @@ pub fn sweep<'py>(
             4 * cores
         )));
     }
-    let pool = match threads {
-        None => None,
-        Some(t) => Some(
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .map_err(|e| errors::value(format!("threads: {e}")))?,
-        ),
-    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| errors::value(format!("threads: {e}")))?;
+    let banding = percentiles.is_some();
+    let series = (1 + base.outputs.len()) * f.len();
     // Columns filled a chunk of variants at a time: what is held beside
     // them is one chunk's rows, whatever `samples` is.
     let mut columns = vec![Vec::with_capacity(samples); width - 1];
     let mut index = Vec::with_capacity(samples);
-    py.detach(|| {
-        let sweep = Sweep::new(&m, &varied, seed, &f)?;
+    let mut gathered = Bands::new(if banding { series } else { 0 });
+    let (mut sweep_outputs, mut table) = (Vec::new(), None);
+    py.detach(|| -> Result<(), SweepError> {
+        let mut sweep = Sweep::new(&m, &varied.vary, seed, &f)?.keep_curves(banding);
+        if let Some(e) = &exposure {
+            sweep = sweep.with_quadrature(e.quadrature.clone())?;
+        }
+        sweep_outputs = sweep.outputs().to_vec();
         for from in (start..start + samples).step_by(CHUNK) {
             let to = (from + CHUNK).min(start + samples);
-            let run = || {
+            let empty = || (Vec::new(), Bands::new(gathered.series()), Vec::new());
+            let (rows, part, _) = pool.install(|| {
                 (from..to)
                     .into_par_iter()
-                    .map(|i| sweep.variant(i))
-                    .collect::<Result<Vec<_>, _>>()
-            };
-            let rows = match &pool {
-                Some(p) => p.install(run),
-                None => run(),
-            }?;
+                    .with_min_len(1024)
+                    .try_fold(empty, |(mut rows, mut counts, mut scratch), i| {
+                        let mut v: Variant = sweep.variant(i)?;
+                        if let Some(c) = v.curves.take() {
+                            push_curves(&mut counts, &c, &mut scratch)?;
+                        }
+                        rows.push(v);
+                        Ok::<_, SweepError>((rows, counts, scratch))
+                    })
+                    .try_reduce(empty, |(mut rows, mut counts, s), (more, other, _)| {
+                        rows.extend(more);
+                        counts.merge(&other)?;
+                        Ok((rows, counts, s))
+                    })
+            })?;
+            gathered.merge(&part)?;
+            let mut values = Vec::with_capacity(width);
             for r in rows {
                 index.push(r.index as i64);
-                let values = r.values.iter().copied();
-                let modes =
-                    (0..n_modes).map(|k| r.frequencies_hz.get(k).copied().unwrap_or(f64::NAN));
-                let peak = [r.peak_hz, r.peak_apparent_mass];
-                let outputs =
-                    (r.transmissibility_peaks.iter()).flat_map(|p| [p.frequency_hz, p.magnitude]);
-                let all = values.chain(modes).chain(peak).chain(outputs);
-                for (c, v) in columns.iter_mut().zip(all) {
-                    c.push(v);
+                values.clear();
+                values.extend(varied.columns.iter().map(|c| c.value(&r)));
+                values.extend(
+                    (0..n_modes).map(|k| r.frequencies_hz.get(k).copied().unwrap_or(f64::NAN)),
+                );
+                values.extend([r.peak_hz, r.peak_apparent_mass]);
+                for p in &r.transmissibility_peaks {
+                    values.extend([p.frequency_hz, p.magnitude]);
+                }
+                if let Some(e) = &exposure {
+                    for (a_w, seat) in r.integrals.iter().zip(e.seat(&r.integrals)) {
+                        values.push(*a_w);
+                        values.extend(seat);
+                    }
+                }
+                for (c, v) in columns.iter_mut().zip(&values) {
+                    c.push(*v);
                 }
             }
+        }
+        if let Some(p) = &percentiles {
+            table = Some(BandTable::new(&sweep_outputs, &f, &gathered, p));
         }
         Ok(())
     })
     .map_err(|e| errors::sweep(py, &e))?;
-    let mut names: Vec<String> = varied
-        .iter()
-        .map(|v| m.parameters[v.parameter].name.clone())
+    let mut names: Vec<String> = (varied.columns.iter())
+        .map(|c| c.name(&m, &varied.vary))
         .collect();
     names.extend((1..=n_modes).map(|k| format!("f{k}_hz")));
     names.extend([
@@ -161,10 +180,91 @@ pub fn sweep<'py>(
     for o in &base.outputs {
         names.extend([format!("{}_peak_hz", o.name), format!("{}_peak", o.name)]);
     }
+    if let Some(e) = &exposure {
+        for c in &e.columns {
+            names.push(format!("{}_a_w", c.output));
+            if c.seat {
+                names.push(format!("{}_seat", c.output));
+            }
+        }
+    }
     let out = PyDict::new(py);
     out.set_item("variant", numpy::PyArray1::from_vec(py, index))?;
     for (name, column) in names.iter().zip(columns) {
         out.set_item(name, floats(py, column))?;
     }
-    Ok(out)
+    let bands = match table {
+        Some(t) => {
+            let d = PyDict::new(py);
+            d.set_item("f_hz", floats(py, t.grid_hz.clone()))?;
+            for (c, curve) in t.values.iter().enumerate() {
+                for (k, v) in curve.iter().enumerate() {
+                    d.set_item(t.column(c, k), floats(py, v.clone()))?;
+                }
+            }
+            d.into_any()
+        }
+        None => py.None().into_bound(py),
+    };
+    PyTuple::new(py, [out.into_any(), bands])
+}
+
+/// The exposure an input PSD (frequencies, levels) or an input class asks
+/// for, weighted by `weighting` or by what each output moves in.
+fn exposure(
+    base: &bodyvib_core::System,
+    psd: Option<(Vec<f64>, Vec<f64>)>,
+    input_class: Option<&str>,
+    weighting: Option<&str>,
+) -> PyResult<Option<Exposure>> {
+    let weighting = match weighting {
+        Some(w) => Some(
+            w.parse::<Weighting>()
+                .map_err(|e| errors::value(format!("weighting: {e}")))?,
+        ),
+        None => None,
+    };
+    let psd = match (psd, input_class) {
+        (Some(_), Some(_)) => {
+            return Err(errors::value("psd, input_class: give one input, not both"));
+        }
+        (Some((f, g)), None) => {
+            if f.len() != g.len() {
+                return Err(errors::value(format!(
+                    "psd: {} frequencies and {} levels",
+                    f.len(),
+                    g.len()
+                )));
+            }
+            if f.len() > MAX_PSD_POINTS {
+                return Err(errors::value(format!(
+                    "psd: {} points, more than the {MAX_PSD_POINTS} a PSD may have",
+                    f.len()
+                )));
+            }
+            Psd::new(f.into_iter().zip(g).collect())
+                .map_err(|e| errors::value(format!("psd: {e}")))?
+        }
+        (None, Some(name)) => {
+            let class = bodyvib_core::sim::classes::input_class(name).ok_or_else(|| {
+                let names: Vec<&str> = (bodyvib_core::sim::classes::CLASSES.iter())
+                    .map(|c| c.name)
+                    .collect();
+                errors::value(format!(
+                    "input_class: no class `{name}` (classes: {})",
+                    names.join(", ")
+                ))
+            })?;
+            class
+                .psd()
+                .map_err(|e| errors::value(format!("input_class: {e}")))?
+        }
+        (None, None) if weighting.is_some() => {
+            return Err(errors::value(
+                "weighting: give the input's PSD too (psd or input_class)",
+            ));
+        }
+        (None, None) => return Ok(None),
+    };
+    Ok(Some(Exposure::new(base, &psd, weighting)))
 }

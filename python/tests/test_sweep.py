@@ -166,3 +166,67 @@ def test_sweep_takes_distributions(seated7):
     assert abs(factor.mean() - 1.0) < 4 * 0.15 / np.sqrt(4000)
     assert abs(factor.std(ddof=1) / 0.15 - 1.0) < 0.05
     assert factor.min() > 0
+
+
+def test_people_exposure_and_bands_equal_the_command_line(seated7, tmp_path):
+    """`body_mass`, `--psd` and `--bands` through Python: the command line's
+    rows and bands, exactly."""
+    pd = pytest.importorskip("pandas")
+    bands = tmp_path / "bands.csv"
+    out = subprocess.run(
+        [cli(), "sweep", "seated7", "--vary", "body_mass=normal(75,12)", "--vary", "c1z=0.7..1.3",
+         "--samples", "50", "--seed", "5", "--psd", "0.5-20:0.1", "--bands", str(bands),
+         "--percentiles", "10,90"],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    expected = pd.read_csv(io.StringIO(out))
+    rows, got_bands = bodyvib.sweep(
+        seated7, {"body_mass": "normal(75,12)", "c1z": (0.7, 1.3)}, 50, seed=5,
+        psd=([0.5, 20.0], [0.1, 0.1]), percentiles=[10, 90],
+    )
+    assert list(rows.columns) == list(expected.columns)
+    assert "body_mass" in rows and "head_vertical_a_w" in rows and "head_vertical_seat" in rows
+    pd.testing.assert_frame_equal(rows, expected, check_exact=True, check_dtype=False)
+    pd.testing.assert_frame_equal(got_bands, pd.read_csv(bands), check_exact=True, check_dtype=False)
+
+
+def test_a_w_and_seat_are_the_integral_of_a_dense_solve(seated7):
+    """a_w = (∫ G |H|² |Wk|² df)^½ by numpy's trapezoid rule on 20 000
+    points of a dense solve and the ISO 8041-1 Wk formula (test_exposure's);
+    SEAT = that over the input's own."""
+    from test_exposure import WK, weighting
+    from test_system import dense_frf
+
+    rows = bodyvib.sweep(seated7, {"k1z": (0.7, 1.3)}, 3, seed=2, psd=([0.5, 20.0], [0.1, 0.1]),
+                         as_frame=False)
+    f = np.geomspace(0.5, 20.0, 20000)
+    wk2 = weighting(f, **WK) ** 2
+    floor = np.sqrt(np.trapezoid(0.1 * wk2, f))
+    for i in range(3):
+        system = seated7.with_parameters(k1z=rows["k1z"][i]).assemble()
+        y, _ = dense_frf(system, f)
+        a_w = np.sqrt(np.trapezoid(0.1 * np.abs(y[:, 0]) ** 2 * wk2, f))
+        assert rows["head_vertical_a_w"][i] == pytest.approx(a_w, rel=1e-5)
+        assert rows["head_vertical_seat"][i] == pytest.approx(a_w / floor, rel=1e-5)
+
+
+def test_person_and_exposure_errors(seated7):
+    with pytest.raises(ValueError, match="weighting: give the input's PSD too"):
+        bodyvib.sweep(seated7, VARY, 2, weighting="Wk")
+    with pytest.raises(ValueError, match="weighting: unknown weighting `Wq`"):
+        bodyvib.sweep(seated7, VARY, 2, psd=([1, 2], [1, 1]), weighting="Wq")
+    with pytest.raises(ValueError, match="psd: 2 frequencies and 1 levels"):
+        bodyvib.sweep(seated7, VARY, 2, psd=([1, 2], [1]))
+    with pytest.raises(ValueError, match="psd: PSD frequencies must increase"):
+        bodyvib.sweep(seated7, VARY, 2, psd=([2, 1], [1, 1]))
+    with pytest.raises(ValueError, match="psd, input_class: give one input, not both"):
+        bodyvib.sweep(seated7, VARY, 2, psd=([1, 2], [1, 1]), input_class="EM6")
+    with pytest.raises(ValueError, match="input_class: no class `EM77`"):
+        bodyvib.sweep(seated7, VARY, 2, input_class="EM77")
+    with pytest.raises(ValueError, match="percentiles: 150 is not a percentile"):
+        bodyvib.sweep(seated7, VARY, 2, percentiles=[5, 150])
+    with pytest.raises(ValueError, match="vary: stature: .*does not state the stature"):
+        bodyvib.sweep(seated7, {"stature": "normal(1.75, 0.07)"}, 2)
+    rows = bodyvib.sweep(seated7, {"stature": "normal(1.75, 0.07)"}, 3, from_stature=1.75,
+                         as_frame=False)
+    assert len(rows["stature"]) == 3

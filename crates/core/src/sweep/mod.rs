@@ -173,6 +173,9 @@ pub enum SweepError {
     /// positive definite.
     #[error("sweep: correlation: {0}")]
     Correlation(String),
+    /// A variant's curves cannot be counted into the bands.
+    #[error("sweep: bands: {0}")]
+    Bands(#[from] bands::BandsError),
     /// The quadrature does not fit the sweep (see [`Sweep::with_quadrature`]).
     #[error("sweep: quadrature: {0}")]
     Quadrature(String),
@@ -523,6 +526,26 @@ pub fn factors(vary: &[Vary], seed: u64, index: usize, chol: Option<&[f64]>) -> 
     }
     vary.iter()
         .map(|v| power(v.distribution.at(z[v.draw]), v.power))
+        .collect()
+}
+
+/// The factors of each [`Vary`] at the probabilities `u`, one per draw in
+/// (0, 1): each distribution's inverse CDF at its draw's probability, to the
+/// [`Vary::power`] (a sensitivity design's point as a variant's factors).
+///
+/// # Example
+/// ```
+/// use bodyvib_core::sweep::{Vary, factors_at};
+/// let v = [Vary::uniform(0, 0.8, 1.2, 0), Vary::uniform(1, 2.0, 4.0, 1)];
+/// let f = factors_at(&v, &[0.5, 0.25]);
+/// assert!((f[0] - 1.0).abs() < 1e-12 && (f[1] - 2.5).abs() < 1e-12);
+/// ```
+pub fn factors_at(vary: &[Vary], u: &[f64]) -> Vec<f64> {
+    vary.iter()
+        .map(|v| {
+            let p = u.get(v.draw).copied().unwrap_or(f64::NAN);
+            power(v.distribution.at(distribution::normal_quantile(p)), v.power)
+        })
         .collect()
 }
 

@@ -8,8 +8,7 @@ mod render;
 use anyhow::{Result, anyhow, bail};
 use bodyvib_core::frf::{Spacing, grid};
 use bodyvib_core::sensitivity::{morris, sobol};
-use bodyvib_core::sweep::distribution::normal_quantile;
-use bodyvib_core::sweep::{Sweep, Variant, Vary};
+use bodyvib_core::sweep::{Sweep, Variant, Vary, factors_at};
 use rayon::prelude::*;
 use serde_json::{Map, Value, json};
 
@@ -262,14 +261,7 @@ fn evaluate(
     u: &[f64],
     (modes, exposure): (usize, Option<&bodyvib_ride::population::Exposure>),
 ) -> Result<Evaluated> {
-    let factors: Vec<f64> = vary
-        .iter()
-        .map(|v| {
-            let f = v.distribution.at(normal_quantile(u[v.draw]));
-            if v.power == 1 { f } else { f.powi(v.power) }
-        })
-        .collect();
-    let v: Variant = sweep.variant_of(index, factors)?;
+    let v: Variant = sweep.variant_of(index, factors_at(vary, u))?;
     let mut scalars: Vec<f64> = (0..modes)
         .map(|k| v.frequencies_hz.get(k).copied().unwrap_or(f64::NAN))
         .collect();
