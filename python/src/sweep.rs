@@ -82,9 +82,7 @@ pub fn sweep<'py>(
         .map_err(|e| errors::analysis(&e))?
         .modes
         .len();
-    let exposed = exposure.as_ref().map_or(0, |e| {
-        e.columns.iter().map(|c| 1 + usize::from(c.seat)).sum()
-    });
+    let exposed = exposure.as_ref().map_or(0, |e| e.names().len());
     let width = 1 + varied.columns.len() + n_modes + 2 + 2 * base.outputs.len() + exposed;
     if samples.saturating_mul(width) > MAX_VALUES {
         return Err(errors::value(format!(
@@ -145,18 +143,9 @@ pub fn sweep<'py>(
                 index.push(r.index as i64);
                 values.clear();
                 values.extend(varied.columns.iter().map(|c| c.value(&r)));
-                values.extend(
-                    (0..n_modes).map(|k| r.frequencies_hz.get(k).copied().unwrap_or(f64::NAN)),
-                );
-                values.extend([r.peak_hz, r.peak_apparent_mass]);
-                for p in &r.transmissibility_peaks {
-                    values.extend([p.frequency_hz, p.magnitude]);
-                }
+                r.scalars_into(n_modes, &mut values);
                 if let Some(e) = &exposure {
-                    for (a_w, seat) in r.integrals.iter().zip(e.seat(&r.integrals)) {
-                        values.push(*a_w);
-                        values.extend(seat);
-                    }
+                    e.values_into(&r.integrals, &mut values);
                 }
                 for (c, v) in columns.iter_mut().zip(&values) {
                     c.push(*v);
@@ -172,21 +161,9 @@ pub fn sweep<'py>(
     let mut names: Vec<String> = (varied.columns.iter())
         .map(|c| c.name(&m, &varied.vary))
         .collect();
-    names.extend((1..=n_modes).map(|k| format!("f{k}_hz")));
-    names.extend([
-        "apparent_mass_peak_hz".into(),
-        "apparent_mass_peak_kg".into(),
-    ]);
-    for o in &base.outputs {
-        names.extend([format!("{}_peak_hz", o.name), format!("{}_peak", o.name)]);
-    }
+    names.extend(bodyvib_core::sweep::scalar_names(n_modes, &sweep_outputs));
     if let Some(e) = &exposure {
-        for c in &e.columns {
-            names.push(format!("{}_a_w", c.output));
-            if c.seat {
-                names.push(format!("{}_seat", c.output));
-            }
-        }
+        names.extend(e.names().into_iter().map(|(n, _)| n));
     }
     let out = PyDict::new(py);
     out.set_item("variant", numpy::PyArray1::from_vec(py, index))?;

@@ -109,11 +109,8 @@ fn the_fast_path_gives_the_general_rows_on_every_preset() {
     }
 }
 
-/// A damping defined from the varied stiffness (c = 2ζ√(km)) is not affine
-/// in the stiffness factor: the sweep sees it and assembles in full.
-#[test]
-fn a_model_that_is_not_affine_takes_the_general_path() {
-    let text = r#"
+/// One mass on a spring and damper whose damping is c = 2ζ√(km).
+const SDOF: &str = r#"
 format = "bodyvib-model/1"
 coordinates = [ { name = "z", unit = "m" } ]
 inputs = [ { name = "seat", symbol = "u", unit = "m" } ]
@@ -126,7 +123,12 @@ k = 50000.0
 zeta = 0.3
 c = "2*zeta*(k*m)^0.5"
 "#;
-    let model = Model::from_toml(text, "test").unwrap();
+
+/// A damping defined from the varied stiffness (c = 2ζ√(km)) is not affine
+/// in the stiffness factor: the sweep sees it and assembles in full.
+#[test]
+fn a_model_that_is_not_affine_takes_the_general_path() {
+    let model = Model::from_toml(SDOF, "test").unwrap();
     let k = model.parameters.iter().position(|p| p.name == "k").unwrap();
     let vary = vec![Vary::uniform(k, 0.5, 2.0, 0)];
     let f = grid(0.3, 20.0, 200, Spacing::Log).unwrap();
@@ -371,20 +373,7 @@ fn a_parameter_varied_by_two_draws_multiplies_their_factors() {
 /// the general path (k varied, c = 2ζ√(km)) and the affine one (ζ varied).
 #[test]
 fn quadrature_integrals_match_the_closed_form_on_both_paths() {
-    let text = r#"
-format = "bodyvib-model/1"
-coordinates = [ { name = "z", unit = "m" } ]
-inputs = [ { name = "seat", symbol = "u", unit = "m" } ]
-inertias = [ { name = "body", value = "m", motion = "z" } ]
-elements = [ { name = "spring", stiffness = "k", damping = "c", stretch = "z - u" } ]
-outputs = [ { name = "top", unit = "m", motion = "z" } ]
-[parameters]
-m = 60.0
-k = 50000.0
-zeta = 0.3
-c = "2*zeta*(k*m)^0.5"
-"#;
-    let model = Model::from_toml(text, "test").unwrap();
+    let model = Model::from_toml(SDOF, "test").unwrap();
     let trapezoid = |a: f64, b: f64, n: usize| -> (Vec<f64>, Vec<f64>) {
         let h = (b - a) / n as f64;
         let f = (0..=n).map(|i| a + h * i as f64).collect();

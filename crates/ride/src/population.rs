@@ -137,4 +137,26 @@ impl Exposure {
             .map(|(c, a_w)| c.seat.then(|| a_w / self.input_a_w))
             .collect()
     }
+
+    /// The names and units of a sweep's exposure columns: `<output>_a_w`,
+    /// then `<output>_seat` where it has one, output after output.
+    pub fn names(&self) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        for c in &self.columns {
+            out.push((format!("{}_a_w", c.output), c.unit.clone()));
+            if c.seat {
+                out.push((format!("{}_seat", c.output), "-".to_string()));
+            }
+        }
+        out
+    }
+
+    /// A variant's values in the order of [`Exposure::names`], from its
+    /// integrals.
+    pub fn values_into(&self, integrals: &[f64], out: &mut Vec<f64>) {
+        for (a_w, seat) in integrals.iter().zip(self.seat(integrals)) {
+            out.push(*a_w);
+            out.extend(seat);
+        }
+    }
 }

@@ -72,6 +72,17 @@ fn target(path: &Path) -> std::io::Result<Target> {
     }
 }
 
+/// Appends `,` and `v` to a CSV line in its shortest form that reads back
+/// exactly (ryu), or `NaN`.
+pub fn push_number(line: &mut String, shortest: &mut ryu::Buffer, v: f64) {
+    line.push(',');
+    line.push_str(if v.is_finite() {
+        shortest.format_finite(v)
+    } else {
+        "NaN"
+    });
+}
+
 /// Writes `bytes` to `path` whole or not at all (see [`Target`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let (mut guard, mut file) = Streamed::open(path)?;

@@ -122,6 +122,35 @@ pub fn largest(frequency_hz: &[f64], magnitude: &[f64]) -> Peak {
     })
 }
 
+impl Variant {
+    /// Its scalars in the order of [`scalar_names`]: `n_modes` natural
+    /// frequencies (NaN where it has fewer), the apparent-mass peak (Hz,
+    /// kg) and each output's peak (Hz, magnitude).
+    pub fn scalars_into(&self, n_modes: usize, out: &mut Vec<f64>) {
+        out.extend((0..n_modes).map(|k| self.frequencies_hz.get(k).copied().unwrap_or(f64::NAN)));
+        out.extend([self.peak_hz, self.peak_apparent_mass]);
+        for p in &self.transmissibility_peaks {
+            out.extend([p.frequency_hz, p.magnitude]);
+        }
+    }
+}
+
+/// The names of [`Variant::scalars_into`]'s values for a model of
+/// `n_modes` modes and `outputs` ([`Sweep::outputs`]): `f1_hz` …,
+/// `apparent_mass_peak_hz`, `apparent_mass_peak_kg`, then
+/// `<output>_peak_hz`, `<output>_peak` for each output.
+pub fn scalar_names(n_modes: usize, outputs: &[(String, String)]) -> Vec<String> {
+    let mut names: Vec<String> = (1..=n_modes).map(|k| format!("f{k}_hz")).collect();
+    names.extend([
+        "apparent_mass_peak_hz".into(),
+        "apparent_mass_peak_kg".into(),
+    ]);
+    for (o, _) in outputs {
+        names.extend([format!("{o}_peak_hz"), format!("{o}_peak")]);
+    }
+    names
+}
+
 impl Curves {
     /// The variant's peaks from its curves on `grid_hz`: the apparent
     /// mass's, then each output's.

@@ -83,14 +83,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     if let Some(e) = &exposure {
         sweep = sweep.with_quadrature(e.quadrature.clone())?;
     }
-    let mut names: Vec<String> = (1..=n_modes).map(|k| format!("f{k}_hz")).collect();
-    names.extend([
-        "apparent_mass_peak_hz".into(),
-        "apparent_mass_peak_kg".into(),
-    ]);
-    for (o, _) in sweep.outputs() {
-        names.extend([format!("{o}_peak_hz"), format!("{o}_peak")]);
-    }
+    let mut names = bodyvib_core::sweep::scalar_names(n_modes, sweep.outputs());
     if let Some(e) = &exposure {
         names.extend(super::sweep::exposure::names(e).into_iter().map(|(n, _)| n));
     }
@@ -262,13 +255,8 @@ fn evaluate(
     (modes, exposure): (usize, Option<&bodyvib_ride::population::Exposure>),
 ) -> Result<Evaluated> {
     let v: Variant = sweep.variant_of(index, factors_at(vary, u))?;
-    let mut scalars: Vec<f64> = (0..modes)
-        .map(|k| v.frequencies_hz.get(k).copied().unwrap_or(f64::NAN))
-        .collect();
-    scalars.extend([v.peak_hz, v.peak_apparent_mass]);
-    for p in &v.transmissibility_peaks {
-        scalars.extend([p.frequency_hz, p.magnitude]);
-    }
+    let mut scalars = Vec::new();
+    v.scalars_into(modes, &mut scalars);
     if let Some(e) = exposure {
         super::sweep::exposure::values(e, &v, &mut scalars);
     }

@@ -60,13 +60,7 @@ pub fn csv(t: &Table) -> String {
         out.push_str(shortest.format(f));
         for curve in &t.values {
             for v in curve {
-                out.push(',');
-                let x = v[i];
-                out.push_str(if x.is_finite() {
-                    shortest.format_finite(x)
-                } else {
-                    "NaN"
-                });
+                crate::output::push_number(&mut out, &mut shortest, v[i]);
             }
         }
         out.push('\n');

@@ -81,12 +81,7 @@ pub fn format(v: &Variant, grid_hz: &[f64]) -> String {
             .into_iter()
             .chain(c.outputs.iter().map(|o| o[i]));
         for x in values {
-            text.push(',');
-            text.push_str(if x.is_finite() {
-                shortest.format_finite(x)
-            } else {
-                "NaN"
-            });
+            crate::output::push_number(&mut text, &mut shortest, x);
         }
         text.push('\n');
     }

@@ -32,26 +32,12 @@ pub fn build(args: &ExposureArgs, sys: &System) -> Result<Option<Exposure>> {
     Ok(Some(Exposure::new(sys, &psd, weighting)))
 }
 
-/// The columns' names and units: `<output>_a_w`, then `<output>_seat`
-/// where it has one, output after output.
+/// The columns' names and units ([`Exposure::names`]).
 pub fn names(e: &Exposure) -> Vec<(String, String)> {
-    let mut out = Vec::new();
-    for c in &e.columns {
-        out.push((format!("{}_a_w", c.output), c.unit.clone()));
-        if c.seat {
-            out.push((format!("{}_seat", c.output), "-".to_string()));
-        }
-    }
-    out
+    e.names()
 }
 
 /// A variant's values in the order of [`names`].
 pub fn values(e: &Exposure, v: &Variant, out: &mut Vec<f64>) {
-    let seats = e.seat(&v.integrals);
-    for (a_w, seat) in v.integrals.iter().zip(seats) {
-        out.push(*a_w);
-        if let Some(s) = seat {
-            out.push(s);
-        }
-    }
+    e.values_into(&v.integrals, out);
 }

@@ -119,12 +119,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         header.push(',');
         header.push_str(&c.name(&model, &vary));
     }
-    for k in 1..=n_modes {
-        write!(header, ",f{k}_hz")?;
-    }
-    header.push_str(",apparent_mass_peak_hz,apparent_mass_peak_kg");
-    for (name, _) in &outputs {
-        write!(header, ",{name}_peak_hz,{name}_peak")?;
+    for name in bodyvib_core::sweep::scalar_names(n_modes, &outputs) {
+        write!(header, ",{name}")?;
     }
     for (name, _) in &exposed {
         write!(header, ",{name}")?;
@@ -302,11 +298,7 @@ fn columns(
     exposure: Option<&bodyvib_ride::population::Exposure>,
 ) -> Vec<f64> {
     let mut v: Vec<f64> = varied.iter().map(|c| c.value(r)).collect();
-    v.extend((0..n_modes).map(|k| r.frequencies_hz.get(k).copied().unwrap_or(f64::NAN)));
-    v.extend([r.peak_hz, r.peak_apparent_mass]);
-    for p in &r.transmissibility_peaks {
-        v.extend([p.frequency_hz, p.magnitude]);
-    }
+    r.scalars_into(n_modes, &mut v);
     if let Some(e) = exposure {
         exposure::values(e, r, &mut v);
     }
@@ -324,37 +316,17 @@ fn row(
     n_modes: usize,
     exposure: Option<&bodyvib_ride::population::Exposure>,
 ) -> String {
-    let mut line = String::with_capacity(24 * (varied.len() + n_modes + 3));
+    let values = columns(r, varied, n_modes, exposure);
+    let mut line = String::with_capacity(24 * (values.len() + 1));
     let mut shortest = ryu::Buffer::new();
-    let mut number = |line: &mut String, v: f64| {
-        line.push(',');
-        line.push_str(if v.is_finite() {
-            shortest.format_finite(v)
-        } else {
-            "NaN"
-        });
-    };
     line.push_str(&r.index.to_string());
-    for c in varied {
-        number(&mut line, c.value(r));
-    }
-    for k in 0..n_modes {
-        match r.frequencies_hz.get(k) {
-            Some(&f) => number(&mut line, f),
-            None => line.push(','),
-        }
-    }
-    number(&mut line, r.peak_hz);
-    number(&mut line, r.peak_apparent_mass);
-    for p in &r.transmissibility_peaks {
-        number(&mut line, p.frequency_hz);
-        number(&mut line, p.magnitude);
-    }
-    if let Some(e) = exposure {
-        let mut values = Vec::with_capacity(2 * e.columns.len());
-        exposure::values(e, r, &mut values);
-        for v in values {
-            number(&mut line, v);
+    // A mode a variant does not have is an empty cell.
+    let missing = varied.len() + r.frequencies_hz.len()..varied.len() + n_modes;
+    for (k, v) in values.into_iter().enumerate() {
+        if missing.contains(&k) {
+            line.push(',');
+        } else {
+            crate::output::push_number(&mut line, &mut shortest, v);
         }
     }
     line.push('\n');
