@@ -43,8 +43,7 @@ pub fn read(
                 )));
             }
         };
-        let person =
-            Quantity::parse(&name).filter(|_| !m.parameter_names().iter().any(|n| *n == name));
+        let person = Quantity::parse(&name).filter(|_| !m.parameter_names().contains(&name));
         specs.push((name, distribution, person));
     }
     let people = match specs.iter().find(|s| s.2.is_some()) {
