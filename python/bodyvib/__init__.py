@@ -68,6 +68,7 @@ __all__ = [
     "seat_test",
     "shock",
     "spinal_response",
+    "sensitivity",
     "sweep",
     "weight",
 ]
@@ -262,6 +263,47 @@ def sweep(
         columns = pd.DataFrame(columns)
         bands = None if bands is None else pd.DataFrame(bands)
     return columns if percentiles is None else (columns, bands)
+
+
+def sensitivity(
+    model: Model,
+    vary: Mapping[str, Union[Tuple[float, float], str]],
+    samples: int,
+    *,
+    method: str = "sobol",
+    bootstrap: int = 100,
+    levels: int = 4,
+    seed: int = 1,
+    points: int = 200,
+    curves: bool = False,
+    threads: Optional[int] = None,
+    part: Optional[str] = None,
+    from_mass: Optional[float] = None,
+    from_stature: Optional[float] = None,
+    psd: Optional[Tuple[Any, Any]] = None,
+    input_class: Optional[str] = None,
+    weighting: Optional[str] = None,
+) -> Dict[str, Any]:
+    """Global sensitivity of ``model``'s per-variant results (natural
+    frequencies, peaks and, with ``psd`` or ``input_class``, each output's
+    a_w and SEAT) to the draws ``vary`` makes, each draw one input, as
+    ``bodyvib sensitivity`` computes it: ``method="sobol"`` (Saltelli's
+    design of ``samples`` base samples, Jansen's first-order and total
+    indices, ``bootstrap`` resamples for 95 % intervals; with ``curves``
+    the indices of every curve at every frequency too) or ``"morris"``
+    (``samples`` trajectories on a ``levels``-level grid: μ, μ*, σ).
+    ``vary`` is as for ``sweep`` (``"body_mass"`` and ``"stature"``
+    included). Returns the dict of ``bodyvib sensitivity --format json``:
+    ``outputs[name]`` is a list of ``{"input", "first", "first_ci",
+    "total", "total_ci"}`` (Sobol; ``None`` for an output that does not
+    vary) or ``{"input", "mu", "mu_star", "sigma"}`` (Morris)."""
+    if psd is not None:
+        frequency_hz, level = psd
+        psd = ([float(x) for x in frequency_hz], [float(x) for x in level])
+    return _json.loads(_native.sensitivity(
+        model, dict(vary), samples, method, bootstrap, levels, seed, points, curves, threads,
+        part, from_mass, from_stature, psd, input_class, weighting,
+    ))
 
 
 def fit(

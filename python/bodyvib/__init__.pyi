@@ -339,6 +339,28 @@ def sweep(
     values (SI), natural frequencies ``f1_hz`` …, apparent-mass and output peaks, and with ``psd``
     or ``input_class`` each output's ``_a_w`` and ``_seat``. With ``percentiles``, ``(rows, bands)``.
     A DataFrame with pandas, else a dict of arrays. Raises ValueError, ModelError, AnalysisError."""
+def sensitivity(
+    model: Model,
+    vary: Mapping[str, tuple[float, float] | str],
+    samples: int,
+    *,
+    method: Literal["sobol", "morris"] = "sobol",
+    bootstrap: int = 100,
+    levels: int = 4,
+    seed: int = 1,
+    points: int = 200,
+    curves: bool = False,
+    threads: int | None = None,
+    part: str | None = None,
+    from_mass: float | None = None,
+    from_stature: float | None = None,
+    psd: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
+    input_class: str | None = None,
+    weighting: str | None = None,
+) -> dict[str, Any]:
+    """Sobol indices (Saltelli design, Jansen estimators, bootstrap intervals) or Morris effects
+    of the per-variant results, as ``bodyvib sensitivity --format json``. Raises ValueError,
+    ModelError, AnalysisError."""
 def fit(
     model: Model,
     targets: Sequence[str | os.PathLike[str] | Mapping[str, Any]],

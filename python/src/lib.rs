@@ -18,6 +18,7 @@ mod model;
 mod modes;
 mod names;
 mod seat_test;
+mod sensitivity;
 mod shock;
 mod simulate;
 mod sweep;
@@ -45,6 +46,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shock::shock, m)?)?;
     m.add_function(wrap_pyfunction!(shock::spinal_response, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sensitivity::sensitivity, m)?)?;
     m.add_function(wrap_pyfunction!(fit::fit, m)?)?;
     m.add_function(wrap_pyfunction!(seat_test::seat_test, m)?)?;
     Ok(())

@@ -188,7 +188,7 @@ pub fn sweep<'py>(
 
 /// The exposure an input PSD (frequencies, levels) or an input class asks
 /// for, weighted by `weighting` or by what each output moves in.
-fn exposure(
+pub(crate) fn exposure(
     base: &bodyvib_core::System,
     psd: Option<(Vec<f64>, Vec<f64>)>,
     input_class: Option<&str>,

@@ -35,3 +35,41 @@ def test_sobol_indices_match_salib_on_the_same_evaluations(tmp_path):
             # Two estimators of one index: within their intervals of each other.
             tol = 2 * max(g["first_ci"], r["S1_conf"][i]) + 1e-3
             assert abs(g["first"] - r["S1"][i]) < tol, (output, names[i], g, r["S1"][i])
+
+
+def test_the_package_gives_the_command_lines_report(tmp_path):
+    """`bodyvib.sensitivity` is `bodyvib sensitivity --format json`, number for
+    number, for Sobol (with a body-mass draw and an input class) and Morris."""
+    import bodyvib
+
+    model = bodyvib.Model.load("seated7-on-cushion")
+    cases = [
+        ({"kc": (0.7, 1.3), "body_mass": "normal(75,12)"}, dict(samples=64, bootstrap=20,
+                                                                 input_class="EM6"),
+         ["--vary", "kc=0.7..1.3", "--vary", "body_mass=normal(75,12)", "--samples", "64",
+          "--bootstrap", "20", "--input-class", "EM6"]),
+        ({"kc": (0.7, 1.3), "occupant.k1z": (0.8, 1.2)}, dict(samples=30, method="morris"),
+         ["--vary", "kc=0.7..1.3", "--vary", "occupant.k1z=0.8..1.2", "--samples", "30",
+          "--method", "morris"]),
+    ]
+    for vary, kwargs, flags in cases:
+        out = subprocess.run([cli(), "sensitivity", "seated7-on-cushion", *flags, "--format", "json"],
+                             check=True, capture_output=True, text=True).stdout
+        want = json.loads(out)
+        got = bodyvib.sensitivity(model, vary, **kwargs)
+        want["model"] = got["model"]  # the preset's name as each was given
+        assert got == want
+
+
+def test_sensitivity_errors():
+    import bodyvib
+
+    model = bodyvib.Model.load("seated7")
+    with pytest.raises(ValueError, match='method: `sobl` is not "sobol" or "morris"'):
+        bodyvib.sensitivity(model, {"k1z": (0.8, 1.2)}, 10, method="sobl")
+    with pytest.raises(ValueError, match="curves: per-frequency indices are computed by"):
+        bodyvib.sensitivity(model, {"k1z": (0.8, 1.2)}, 10, method="morris", curves=True)
+    with pytest.raises(ValueError, match="more than the 8388608 one analysis makes"):
+        bodyvib.sensitivity(model, {"k1z": (0.8, 1.2)}, 10**7)
+    with pytest.raises(ValueError, match="vary: the model has no parameter `k9`"):
+        bodyvib.sensitivity(model, {"k9": (0.8, 1.2)}, 10)

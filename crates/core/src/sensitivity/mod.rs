@@ -9,6 +9,7 @@
 //! quasi-random sequence: the estimators converge as 1/√N and the
 //! intervals say how far.
 
+pub mod analysis;
 pub mod morris;
 pub mod sobol;
 

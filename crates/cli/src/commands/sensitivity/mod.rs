@@ -7,32 +7,16 @@ mod render;
 
 use anyhow::{Result, anyhow, bail};
 use bodyvib_core::frf::{Spacing, grid};
-use bodyvib_core::sensitivity::{morris, sobol};
-use bodyvib_core::sweep::{Sweep, Variant, Vary, factors_at};
-use rayon::prelude::*;
-use serde_json::{Map, Value, json};
+use bodyvib_core::sensitivity::analysis::{Analysis, MAX_EVALUATIONS, Method, Report};
+use bodyvib_core::sensitivity::sobol::{self, Index};
+use bodyvib_core::sweep::{Sweep, Variant};
 
-use render::{Evaluations, csv, curves_json, table};
+use render::{Evaluations, csv, table};
 
 use super::sweep::vary;
 use super::{in_model, load};
 use crate::args::{MethodArg, SensitivityArgs, SensitivityFormat};
 use crate::progress::Progress;
-
-/// The most model evaluations one analysis makes (the scalars of each are
-/// kept for the bootstrap: about 1 GB at 16 scalars).
-pub const MAX_EVALUATIONS: usize = 1 << 23;
-
-/// Design rows evaluated in parallel at a time.
-const CHUNK_POINTS: usize = 1 << 13;
-
-/// What the evaluations give, per point.
-struct Evaluated {
-    /// The scalars, in `names`' order.
-    scalars: Vec<f64>,
-    /// The curves' magnitudes, curve after curve (with --curves).
-    curves: Option<Vec<f64>>,
-}
 
 pub fn run(args: &SensitivityArgs) -> Result<()> {
     let (mut model, sys) = load(&args.model)?;
@@ -94,178 +78,99 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
             names.join(", ")
         );
     }
-    let points: Vec<Vec<f64>> = match args.method {
-        MethodArg::Sobol => sobol::design(k, args.samples, args.seed)?.points,
-        MethodArg::Morris => morris::design(k, args.samples, args.levels, args.seed)?.points,
+    let method = match args.method {
+        MethodArg::Sobol => Method::Sobol {
+            samples: args.samples,
+            bootstrap: args.bootstrap,
+        },
+        MethodArg::Morris => Method::Morris {
+            trajectories: args.samples,
+            levels: args.levels,
+        },
     };
-    let curve_names: Vec<String> = std::iter::once("apparent_mass".to_string())
-        .chain(sweep.outputs().iter().map(|(n, _)| n.clone()))
-        .collect();
-    let mut acc = sobol::Accumulator::new(k, curve_names.len() * f.len());
-    let mut scalars: Vec<Vec<f64>> = vec![Vec::with_capacity(points.len()); names.len()];
     let mut log = Evaluations::open(args, &varied.labels, &names)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()?;
     let mut progress = Progress::new(&format!("sensitivity {}", args.model));
-    let chunk = (CHUNK_POINTS / per_row).max(1) * per_row;
-    for (c, block) in points.chunks(chunk).enumerate() {
-        let at = c * chunk;
-        let out: Vec<Evaluated> = pool.install(|| {
-            block
-                .par_iter()
-                .enumerate()
-                .map(|(j, u)| {
-                    evaluate(
-                        &sweep,
-                        &varied.vary,
-                        at + j,
-                        u,
-                        (n_modes, exposure.as_ref()),
-                    )
-                })
-                .collect::<Result<_>>()
-        })?;
-        for (j, e) in out.iter().enumerate() {
-            for (col, v) in scalars.iter_mut().zip(&e.scalars) {
-                col.push(*v);
-            }
-            log.row(at + j, &block[j], &e.scalars)?;
-        }
-        if args.curves {
-            for row in out.chunks(per_row) {
-                let parts: Vec<&[f64]> = row
-                    .iter()
-                    .map(|e| e.curves.as_deref().unwrap_or(&[]))
-                    .collect();
-                acc.push(&parts)
-                    .map_err(|e| anyhow!("{}: curves: {e}", args.model))?;
-            }
-        }
-        progress.update((at + block.len()) as u64, Some(points.len() as u64));
-    }
-    drop(progress);
-    log.finish()?;
-    let report = match args.method {
-        MethodArg::Sobol => {
-            let d = sobol::Design {
-                k,
-                n: args.samples,
-                points,
-            };
-            let mut outputs = Map::new();
-            let mut for_plot = None;
-            for (name, y) in names.iter().zip(&scalars) {
-                let value = match sobol::indices(&d, y, args.bootstrap, args.seed) {
-                    Ok(ix) => {
-                        if *name == args.plot_output {
-                            for_plot = Some(ix.clone());
-                        }
-                        Value::Array(
-                            ix.iter()
-                                .zip(&varied.labels)
-                                .map(|(i, l)| {
-                                    json!({"input": l, "first": i.first, "first_ci": nan_null(i.first_ci),
-                                           "total": i.total, "total_ci": nan_null(i.total_ci)})
-                                })
-                                .collect(),
-                        )
-                    }
-                    // An output that does not vary has no indices.
-                    Err(bodyvib_core::sensitivity::SensitivityError::Constant) => Value::Null,
-                    Err(e) => bail!("{}: {name}: {e}", args.model),
-                };
-                outputs.insert(name.clone(), value);
-            }
-            let curves = args.curves.then(|| curves_json(&acc, &curve_names, &f, k));
-            if let Some(p) = &args.plot {
-                let fig = crate::figures::sensitivity::figure(
-                    &args.model,
-                    &args.plot_output,
-                    &varied.labels,
-                    for_plot.as_deref(),
-                    curves.as_ref(),
-                );
-                crate::figures::write(p, &fig)?;
-            }
-            json!({
-                "model": args.model, "method": "sobol", "inputs": varied.labels,
-                "base_samples": args.samples, "evaluations": d.points.len(),
-                "bootstrap": args.bootstrap, "seed": args.seed,
-                "outputs": outputs, "curves": curves,
-            })
-        }
-        MethodArg::Morris => {
-            let d = morris::design(k, args.samples, args.levels, args.seed)?;
-            let mut outputs = Map::new();
-            for (name, y) in names.iter().zip(&scalars) {
-                let e =
-                    morris::effects(&d, y).map_err(|e| anyhow!("{}: {name}: {e}", args.model))?;
-                outputs.insert(
-                    name.clone(),
-                    Value::Array(
-                        e.iter()
-                            .zip(&varied.labels)
-                            .map(|(e, l)| json!({"input": l, "mu": e.mu, "mu_star": e.mu_star, "sigma": nan_null(e.sigma)}))
-                            .collect(),
-                    ),
-                );
-            }
-            if let Some(p) = &args.plot {
-                let mu_star: Option<Vec<f64>> = outputs[&args.plot_output].as_array().map(|a| {
-                    a.iter()
-                        .map(|x| x["mu_star"].as_f64().unwrap_or(f64::NAN))
-                        .collect()
-                });
-                let fig = crate::figures::sensitivity::morris_figure(
-                    &args.model,
-                    &args.plot_output,
-                    &varied.labels,
-                    mu_star.as_deref().unwrap_or(&[]),
-                );
-                crate::figures::write(p, &fig)?;
-            }
-            json!({
-                "model": args.model, "method": "morris", "inputs": varied.labels,
-                "trajectories": args.samples, "levels": args.levels,
-                "evaluations": d.points.len(), "seed": args.seed, "outputs": outputs,
-            })
+    let scalars = |v: &Variant, out: &mut Vec<f64>| {
+        v.scalars_into(n_modes, out);
+        if let Some(e) = &exposure {
+            e.values_into(&v.integrals, out);
         }
     };
+    let analysis = Analysis {
+        sweep: &sweep,
+        vary: &varied.vary,
+        inputs: &varied.labels,
+        names: &names,
+        scalars: &scalars,
+        method,
+        seed: args.seed,
+        curves: args.curves,
+        model: args.model.clone(),
+    };
+    let report = pool
+        .install(|| {
+            analysis.run(&mut |c| {
+                for (j, (u, y)) in c.points.iter().zip(c.scalars).enumerate() {
+                    log.row(c.first + j, u, y).map_err(|e| e.to_string())?;
+                }
+                progress.update((c.first + c.points.len()) as u64, Some(c.total as u64));
+                Ok(())
+            })
+        })
+        .map_err(|e| anyhow!("{}: {e}", args.model))?;
+    drop(progress);
+    log.finish()?;
+    if let Some(p) = &args.plot {
+        let fig = match &report {
+            Report::Sobol(r) => {
+                let ix: Option<Vec<Index>> = r
+                    .outputs
+                    .get(&args.plot_output)
+                    .cloned()
+                    .flatten()
+                    .map(|rows| {
+                        rows.iter()
+                            .map(|i| Index {
+                                first: i.first,
+                                first_ci: i.first_ci.unwrap_or(f64::NAN),
+                                total: i.total,
+                                total_ci: i.total_ci.unwrap_or(f64::NAN),
+                            })
+                            .collect()
+                    });
+                let curves = r.curves.as_ref().map(serde_json::to_value).transpose()?;
+                crate::figures::sensitivity::figure(
+                    &args.model,
+                    &args.plot_output,
+                    &varied.labels,
+                    ix.as_deref(),
+                    curves.as_ref(),
+                )
+            }
+            Report::Morris(r) => {
+                let mu_star: Vec<f64> = r
+                    .outputs
+                    .get(&args.plot_output)
+                    .map(|rows| rows.iter().map(|e| e.mu_star).collect())
+                    .unwrap_or_default();
+                crate::figures::sensitivity::morris_figure(
+                    &args.model,
+                    &args.plot_output,
+                    &varied.labels,
+                    &mu_star,
+                )
+            }
+        };
+        crate::figures::write(p, &fig)?;
+    }
+    let report = serde_json::to_value(&report)?;
     let text = match args.format {
-        SensitivityFormat::Json => serde_json::to_string_pretty(&report)? + "\n",
+        SensitivityFormat::Json => format!("{}\n", serde_json::to_string_pretty(&report)?),
         SensitivityFormat::Csv => csv(&report),
         SensitivityFormat::Table => table(&report),
     };
     crate::output::emit(args.out.output.as_deref(), &text)
-}
-
-/// JSON null for NaN (JSON has no NaN).
-pub(super) fn nan_null(x: f64) -> Value {
-    if x.is_finite() { json!(x) } else { Value::Null }
-}
-
-/// One point: the factors of each variation from the probabilities `u`
-/// (one per draw), evaluated.
-fn evaluate(
-    sweep: &Sweep,
-    vary: &[Vary],
-    index: usize,
-    u: &[f64],
-    (modes, exposure): (usize, Option<&bodyvib_ride::population::Exposure>),
-) -> Result<Evaluated> {
-    let v: Variant = sweep.variant_of(index, factors_at(vary, u))?;
-    let mut scalars = Vec::new();
-    v.scalars_into(modes, &mut scalars);
-    if let Some(e) = exposure {
-        super::sweep::exposure::values(e, &v, &mut scalars);
-    }
-    let curves = v.curves.map(|c| {
-        let mut all = c.apparent_mass;
-        for o in c.outputs {
-            all.extend(o);
-        }
-        all
-    });
-    Ok(Evaluated { scalars, curves })
 }

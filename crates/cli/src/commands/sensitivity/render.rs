@@ -1,46 +1,14 @@
-//! `sensitivity`'s outputs: the per-frequency indices as JSON, the
-//! evaluations file, and the indices as CSV or a table for people.
+//! `sensitivity`'s outputs: the evaluations file, and the indices as CSV
+//! or a table for people.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
 
 use anyhow::{Result, anyhow};
-use bodyvib_core::sensitivity::sobol;
-use serde_json::{Map, Value, json};
+use serde_json::Value;
 
-use super::nan_null;
 use crate::args::SensitivityArgs;
 use crate::table::{Table, num};
-
-/// The per-frequency indices: per curve, `first` and `total` as one array
-/// per input over `f_hz`.
-pub(super) fn curves_json(
-    acc: &sobol::Accumulator,
-    names: &[String],
-    f: &[f64],
-    k: usize,
-) -> Value {
-    let ix = acc.indices();
-    let nf = f.len();
-    let mut out = Map::new();
-    out.insert("f_hz".into(), json!(f));
-    for (c, name) in names.iter().enumerate() {
-        let pick = |which: usize| -> Vec<Vec<Value>> {
-            (0..k)
-                .map(|i| {
-                    (0..nf)
-                        .map(|j| {
-                            let (s, t) = ix[c * nf + j][i];
-                            nan_null(if which == 0 { s } else { t })
-                        })
-                        .collect()
-                })
-                .collect()
-        };
-        out.insert(name.clone(), json!({"first": pick(0), "total": pick(1)}));
-    }
-    Value::Object(out)
-}
 
 /// The evaluations file, written as the points are evaluated.
 pub(super) struct Evaluations(Option<(crate::output::Streamed, std::io::BufWriter<std::fs::File>)>);
@@ -73,12 +41,7 @@ impl Evaluations {
         let mut line = point.to_string();
         let mut b = ryu::Buffer::new();
         for v in u.iter().chain(y) {
-            line.push(',');
-            line.push_str(if v.is_finite() {
-                b.format_finite(*v)
-            } else {
-                "NaN"
-            });
+            crate::output::push_number(&mut line, &mut b, *v);
         }
         line.push('\n');
         w.write_all(line.as_bytes())
