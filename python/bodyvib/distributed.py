@@ -33,9 +33,14 @@ DEFAULT_BATCH = 10_000
 MAX_VALUES = 1 << 28
 
 
-def _sweep_batch(model, vary, start, count, seed, points, threads):
+#: The options of ``bodyvib.sweep`` a cluster's sweep passes to its tasks.
+SWEEP_OPTIONS = ("part", "from_mass", "from_stature", "psd", "input_class", "weighting")
+
+
+def _sweep_batch(model, vary, start, count, seed, points, threads, options):
     return bodyvib.sweep(
-        model, vary, count, seed=seed, points=points, start=start, threads=threads, as_frame=True
+        model, vary, count, seed=seed, points=points, start=start, threads=threads, as_frame=True,
+        **options,
     )
 
 
@@ -61,14 +66,20 @@ def sweep(
     start: int = 0,
     batch: int = DEFAULT_BATCH,
     threads: Optional[int] = 1,
+    **options: Any,
 ):
-    """``bodyvib.sweep(model, vary, samples, seed=…, points=…, start=…)``
+    """``bodyvib.sweep(model, vary, samples, seed=…, points=…, start=…,
+    **options)``
     on the cluster of ``client`` (a ``dask.distributed.Client``), in tasks
     of ``batch`` variants, each run with ``threads`` threads on its worker
     (1: the cluster's workers give the parallelism). Returns the same
     pandas DataFrame as the single-process call, row for row: variants
     ``start .. start + samples``, gathered on the client, so at most the
     2²⁸ values (variants × columns) the single-process call returns.
+    ``options`` are ``bodyvib.sweep``'s ``part``, ``from_mass``,
+    ``from_stature`` (a person's ``body_mass`` and ``stature`` draws),
+    ``psd``, ``input_class`` and ``weighting`` (each output's a_w and SEAT);
+    the percentile bands are the in-process call's (``percentiles``).
 
     Raises ``ValueError`` for a batch or a count that is not a positive
     whole number, and the arguments' errors of ``bodyvib.sweep`` before any
@@ -76,12 +87,22 @@ def sweep(
     raised here as the single-process call raises it."""
     import pandas as pd  # noqa: PLC0415
 
+    unknown = sorted(set(options) - set(SWEEP_OPTIONS))
+    if "percentiles" in unknown:
+        raise ValueError(
+            "percentiles: the bands are gathered by the in-process bodyvib.sweep; "
+            "a cluster's tasks return rows"
+        )
+    if unknown:
+        raise TypeError(f"sweep: unexpected options {', '.join(unknown)} (options: "
+                        f"{', '.join(SWEEP_OPTIONS)})")
     batch = _count(batch, "batch")
     samples = _count(samples, "samples")
     vary = dict(vary)
     # One variant here checks the arguments and gives the columns: the
     # rows gathered on the client are held to the in-process call's limit.
-    width = len(bodyvib.sweep(model, vary, 1, seed=seed, points=points, start=start, as_frame=False))
+    width = len(bodyvib.sweep(model, vary, 1, seed=seed, points=points, start=start,
+                              as_frame=False, **options))
     if samples * width > MAX_VALUES:
         raise ValueError(
             f"samples: {samples} variants of {width} columns are more than the {MAX_VALUES} "
@@ -94,7 +115,7 @@ def sweep(
     futures = [
         client.submit(
             _sweep_batch, shared, vary, first, min(batch, start + samples - first), seed, points,
-            threads, pure=False,
+            threads, options, pure=False,
         )
         for first in range(start, start + samples, batch)
     ]
@@ -121,6 +142,15 @@ def evaluate_files(
 
     Raises the first failing file's error (``bodyvib.ExposureError``,
     ``ValueError``), as the single-process loop would."""
+    unknown = sorted(set(options) - set(SWEEP_OPTIONS))
+    if "percentiles" in unknown:
+        raise ValueError(
+            "percentiles: the bands are gathered by the in-process bodyvib.sweep; "
+            "a cluster's tasks return rows"
+        )
+    if unknown:
+        raise TypeError(f"sweep: unexpected options {', '.join(unknown)} (options: "
+                        f"{', '.join(SWEEP_OPTIONS)})")
     batch = _count(batch, "batch")
     paths = [os.fspath(p) for p in paths]
     futures = [

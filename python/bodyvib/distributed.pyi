@@ -21,9 +21,11 @@ def sweep(
     points: int = 200,
     batch: int = ...,
     threads: int | None = 1,
+    **options: Any,
 ) -> pd.DataFrame:
-    """``bodyvib.sweep`` on the cluster of ``client`` in tasks of ``batch`` variants;
-    the same rows as the in-process call. Raises ValueError and the tasks' errors."""
+    """``bodyvib.sweep`` on the cluster of ``client`` in tasks of ``batch`` variants (options:
+    part, from_mass, from_stature, psd, input_class, weighting); the same rows as the in-process
+    call. Raises ValueError and the tasks' errors."""
 
 def evaluate_files(
     client: Any,

@@ -55,6 +55,21 @@ def test_a_model_with_values_set_travels_to_the_workers(client, seated7):
     pd.testing.assert_frame_equal(remote, local, check_exact=True)
 
 
+def test_people_and_exposure_reach_the_tasks(client, seated7):
+    """A body-mass draw and an input PSD: the tasks' rows equal the in-process
+    call's, the a_w and SEAT columns included."""
+    vary = {"body_mass": "normal(75,12)", "c1z": (0.8, 1.2)}
+    options = dict(psd=([0.5, 20.0], [0.1, 0.1]), from_mass=70.0)
+    local = bodyvib.sweep(seated7, vary, 500, seed=3, **options)
+    remote = bvd.sweep(client, seated7, vary, 500, seed=3, batch=77, **options)
+    assert {"body_mass", "head_vertical_a_w", "head_vertical_seat"} <= set(remote.columns)
+    pd.testing.assert_frame_equal(remote, local, check_exact=True)
+    with pytest.raises(ValueError, match="percentiles: the bands are gathered by the in-process"):
+        bvd.sweep(client, seated7, vary, 10, percentiles=[5, 95])
+    with pytest.raises(TypeError, match="unexpected options bands"):
+        bvd.sweep(client, seated7, vary, 10, bands=True)
+
+
 def test_fifty_records_evaluated_on_the_cluster(client, tmp_path):
     fs = 200.0
     rng = np.random.default_rng(5)

@@ -88,7 +88,8 @@ impl People {
             },
         )?;
         let column = Column::Person {
-            quantity,
+            name: quantity.name(),
+            unit: quantity.unit(),
             vary: at,
             power: vary[0].power,
             reference,

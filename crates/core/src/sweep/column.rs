@@ -3,7 +3,6 @@
 
 use super::{Variant, Vary};
 use crate::Model;
-use crate::scaling::Quantity;
 
 /// A column of varied values.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,8 +15,10 @@ pub enum Column {
     /// A person's body mass (kg) or stature (m): the model's value times
     /// the ratio, which is a [`Vary`]'s factor to the power 1 / its power.
     Person {
-        /// Which.
-        quantity: Quantity,
+        /// `body_mass` or `stature`.
+        name: &'static str,
+        /// `kg` or `m`.
+        unit: &'static str,
         /// The index of the [`Vary`].
         vary: usize,
         /// Its power.
@@ -34,7 +35,7 @@ impl Column {
             Column::Parameter { vary: k } => (vary.get(*k))
                 .and_then(|v| model.parameters.get(v.parameter))
                 .map_or_else(String::new, |p| p.name.clone()),
-            Column::Person { quantity, .. } => quantity.name().to_string(),
+            Column::Person { name, .. } => (*name).to_string(),
         }
     }
 
@@ -44,7 +45,7 @@ impl Column {
             Column::Parameter { vary: k } => (vary.get(*k))
                 .and_then(|v| model.parameters.get(v.parameter))
                 .and_then(|p| p.info.unit.clone()),
-            Column::Person { quantity, .. } => Some(quantity.unit().to_string()),
+            Column::Person { unit, .. } => Some((*unit).to_string()),
         }
     }
 
