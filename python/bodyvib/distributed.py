@@ -142,15 +142,6 @@ def evaluate_files(
 
     Raises the first failing file's error (``bodyvib.ExposureError``,
     ``ValueError``), as the single-process loop would."""
-    unknown = sorted(set(options) - set(SWEEP_OPTIONS))
-    if "percentiles" in unknown:
-        raise ValueError(
-            "percentiles: the bands are gathered by the in-process bodyvib.sweep; "
-            "a cluster's tasks return rows"
-        )
-    if unknown:
-        raise TypeError(f"sweep: unexpected options {', '.join(unknown)} (options: "
-                        f"{', '.join(SWEEP_OPTIONS)})")
     batch = _count(batch, "batch")
     paths = [os.fspath(p) for p in paths]
     futures = [
