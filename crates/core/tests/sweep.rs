@@ -482,3 +482,57 @@ fn percentiles_are_checked() {
     assert_eq!(why(&[50.0, 50.0]), "50 is given twice");
     assert!(check_percentiles(&[0.0, 2.5, 100.0]).is_ok());
 }
+
+/// A person's stature scales lengths by λ and inertias and rotational
+/// springs by λ², so it is not affine; under similitude every entry is a
+/// power of λ times its value (a congruence), which the fast path applies
+/// after the other draws' parts. With body mass, stature and a seat spring
+/// drawn at once, the fast path gives the general path's rows, on seated7
+/// and on the occupant of the suspension seat.
+#[test]
+fn a_stature_draw_takes_the_fast_path_as_a_congruence() {
+    use bodyvib_core::scaling::{People, Person, Quantity};
+    for (name, k) in [
+        ("seated7", "k1z"),
+        ("seated7-on-suspension-seat", "occupant.k1z"),
+    ] {
+        let mut model = presets::load(name).unwrap();
+        let part = (name != "seated7").then_some("occupant");
+        let from = Person {
+            body_mass_kg: Some(75.0),
+            stature_m: Some(1.75),
+        };
+        let people = People::new(&mut model, part, from, true).unwrap();
+        let (mut vary, _) = people
+            .draw(
+                Quantity::Stature,
+                Distribution::Normal {
+                    mean: 1.75,
+                    sd: 0.07,
+                },
+                0,
+                0,
+            )
+            .unwrap();
+        let (mass, _) = people
+            .draw(
+                Quantity::BodyMass,
+                Distribution::Normal {
+                    mean: 75.0,
+                    sd: 12.0,
+                },
+                1,
+                vary.len(),
+            )
+            .unwrap();
+        vary.extend(mass);
+        let p = model.lift_parameter(k).unwrap();
+        vary.push(Vary::uniform(p, 0.7, 1.3, 2));
+        let f = grid(0.3, 20.0, 200, Spacing::Log).unwrap();
+        assert!(
+            Sweep::new(&model, &vary, 5, &f).unwrap().is_affine(),
+            "{name}"
+        );
+        check_against_general(&model, &vary, 40);
+    }
+}

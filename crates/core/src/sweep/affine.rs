@@ -11,6 +11,7 @@ use crate::model::{Model, ParameterValues};
 use crate::system::System;
 
 use super::Vary;
+use super::congruence::{Congruence, PROBE};
 
 /// Relative agreement asked of the affine prediction, block by block.
 const TOLERANCE: f64 = 1e-11;
@@ -30,11 +31,16 @@ pub(crate) struct Affine {
     pub values: Vec<f64>,
     /// Per [`Vary`], the varied parameter (index into `parts`) it scales.
     pub slot: Vec<usize>,
+    /// Per [`Vary`], its draw.
+    pub draws: Vec<usize>,
     /// The coordinates in groups that no entry of K, C or M couples, for
     /// any factors: D(s) is block diagonal in them.
     pub groups: Vec<Vec<usize>>,
     /// Outputs.
     pub outputs: usize,
+    /// A draw applied as a congruence (a stature), whose factors the
+    /// parts' scales leave out.
+    pub congruence: Option<Congruence>,
 }
 
 /// The nine blocks in one vector: K, C, M (n×n each, row-major), then Kqu,
@@ -89,13 +95,34 @@ fn block_ranges(n: usize, m: usize, outputs: usize) -> [(usize, usize); 10] {
 impl Affine {
     /// Measures each part from the model about `base` (its system and
     /// parameter values at factor 1) and checks the prediction at the
-    /// factors of `checks` (the sweep's first variants); `None` when the
-    /// model is not affine in them or does not assemble.
+    /// factors of `checks` (the sweep's first variants); when that fails,
+    /// the same with one draw at a time applied as a congruence (module
+    /// `congruence`: a person's stature). `None` when the model is neither
+    /// or does not assemble.
     pub fn new(
         model: &Model,
         base: (&System, &ParameterValues),
         vary: &[Vary],
         checks: &[Vec<f64>],
+    ) -> Option<Affine> {
+        if let Some(a) = Affine::build(model, base, vary, checks, None) {
+            return Some(a);
+        }
+        let mut draws: Vec<usize> = vary.iter().map(|v| v.draw).collect();
+        draws.sort_unstable();
+        draws.dedup();
+        draws
+            .into_iter()
+            .find_map(|d| Affine::build(model, base, vary, checks, Some(d)))
+    }
+
+    /// [`Affine::new`] with draw `congruent` (if any) as a congruence.
+    fn build(
+        model: &Model,
+        base: (&System, &ParameterValues),
+        vary: &[Vary],
+        checks: &[Vec<f64>],
+        congruent: Option<usize>,
     ) -> Option<Affine> {
         let np = model.parameters.len();
         let assemble = |factors: &[(usize, f64)]| -> Option<(System, ParameterValues)> {
@@ -122,12 +149,38 @@ impl Affine {
                 }
             })
             .collect();
+        let in_draw = |v: &Vary| Some(v.draw) == congruent;
+        let congruence = match congruent {
+            None => None,
+            Some(draw) => {
+                let (k, first) = vary.iter().enumerate().find(|(_, v)| v.draw == draw)?;
+                let at: Vec<(usize, f64)> = (vary.iter())
+                    .filter(|v| v.draw == draw)
+                    .map(|v| (v.parameter, PROBE.powi(v.power)))
+                    .collect();
+                let (sys, _) = assemble(&at)?;
+                let ranges = block_ranges(n, m, sys0.outputs.len());
+                Some(Congruence {
+                    draw,
+                    vary: k,
+                    power: first.power,
+                    exponents: Congruence::exponents(&base, &flatten(&sys), &ranges)?,
+                })
+            }
+        };
         let mut parts: Vec<Vec<(usize, f64)>> = Vec::with_capacity(params.len());
         for &parameter in &params {
             // A scale other than 1 inside the first factor's support (2 for
             // a distribution that is all 1, whose rows may still come from
-            // a table: `Sweep::variant_of`).
-            let first = vary.iter().find(|v| v.parameter == parameter)?;
+            // a table: `Sweep::variant_of`); none for a parameter only the
+            // congruence varies.
+            let Some(first) = vary
+                .iter()
+                .find(|v| v.parameter == parameter && !in_draw(v))
+            else {
+                parts.push(Vec::new());
+                continue;
+            };
             let probe = first.distribution.probe().powi(first.power);
             let probe = if probe == 1.0 || !probe.is_finite() {
                 2.0
@@ -159,8 +212,10 @@ impl Affine {
             parts,
             values: params.iter().map(|&p| values0.values()[p]).collect(),
             slot,
+            draws: vary.iter().map(|v| v.draw).collect(),
             groups,
             outputs: sys0.outputs.len(),
+            congruence,
         };
         for factors in checks {
             let pairs: Vec<(usize, f64)> = vary
@@ -185,11 +240,18 @@ impl Affine {
         Some(affine)
     }
 
-    /// Each varied parameter's scale: the product of its factors.
-    fn scales(&self, factors: &[f64]) -> Vec<f64> {
+    /// Each varied parameter's scale: the product of its factors, those
+    /// of the congruence's draw left out unless `all`.
+    fn scales(&self, factors: &[f64], all: bool) -> Vec<f64> {
         let mut s = vec![1.0; self.parts.len()];
-        for (&k, &f) in self.slot.iter().zip(factors) {
-            s[k] *= f;
+        for (i, (&k, &f)) in self.slot.iter().zip(factors).enumerate() {
+            let congruent = self
+                .congruence
+                .as_ref()
+                .is_some_and(|c| self.draws[i] == c.draw);
+            if all || !congruent {
+                s[k] *= f;
+            }
         }
         s
     }
@@ -198,17 +260,20 @@ impl Affine {
     pub fn at(&self, factors: &[f64], out: &mut Vec<f64>) {
         out.clear();
         out.extend_from_slice(&self.base);
-        for (part, s) in self.parts.iter().zip(self.scales(factors)) {
+        for (part, s) in self.parts.iter().zip(self.scales(factors, false)) {
             let d = s - 1.0;
             for &(i, v) in part {
                 out[i] += d * v;
             }
         }
+        if let Some(c) = &self.congruence {
+            c.apply(c.ratio(factors), out);
+        }
     }
 
     /// The value (SI) of each [`Vary`]'s parameter at `factors`.
     pub fn values(&self, factors: &[f64]) -> Vec<f64> {
-        let s = self.scales(factors);
+        let s = self.scales(factors, true);
         self.slot.iter().map(|&k| self.values[k] * s[k]).collect()
     }
 

@@ -16,6 +16,7 @@ mod affine;
 pub mod band_table;
 pub mod bands;
 mod column;
+mod congruence;
 pub mod distribution;
 mod fast;
 pub mod quadrature;
