@@ -5,7 +5,8 @@
 use bodyvib_core::frf::{Spacing, grid};
 use bodyvib_core::scaling::Person;
 use bodyvib_core::sensitivity::analysis::{Analysis, AnalysisRunError, Method};
-use bodyvib_core::sweep::{Sweep, Variant, scalar_names};
+use bodyvib_core::sweep::{Sweep, Variant};
+use bodyvib_ride::population;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -73,19 +74,7 @@ pub fn sensitivity(
         .map_err(|e| errors::analysis(&e))?
         .modes
         .len();
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if let Some(t) = threads
-        && (t == 0 || t > 4 * cores)
-    {
-        return Err(errors::value(format!(
-            "threads: give 1 to {} (4 per core on this machine's {cores})",
-            4 * cores
-        )));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| errors::value(format!("threads: {e}")))?;
+    let pool = crate::sweep::pool(threads)?;
     let origin = model.get().model.origin.clone();
     let report = py
         .detach(|| -> Result<_, AnalysisRunError> {
@@ -93,15 +82,9 @@ pub fn sensitivity(
             if let Some(e) = &exposure {
                 sweep = sweep.with_quadrature(e.quadrature.clone())?;
             }
-            let mut names = scalar_names(n_modes, sweep.outputs());
-            if let Some(e) = &exposure {
-                names.extend(e.names().into_iter().map(|(n, _)| n));
-            }
+            let names = population::scalar_names(n_modes, sweep.outputs(), exposure.as_ref());
             let scalars = |v: &Variant, out: &mut Vec<f64>| {
-                v.scalars_into(n_modes, out);
-                if let Some(e) = &exposure {
-                    e.values_into(&v.integrals, out);
-                }
+                population::scalars_into(v, n_modes, exposure.as_ref(), out);
             };
             let analysis = Analysis {
                 sweep: &sweep,

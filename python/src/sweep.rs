@@ -11,7 +11,7 @@ use bodyvib_core::sweep::band_table::{BandTable, check_percentiles, push_curves}
 use bodyvib_core::sweep::bands::Bands;
 use bodyvib_core::sweep::{Sweep, SweepError, Variant};
 use bodyvib_exposure::Weighting;
-use bodyvib_ride::population::Exposure;
+use bodyvib_ride::population::{self, Exposure};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
@@ -89,19 +89,7 @@ pub fn sweep<'py>(
             "samples: {samples} variants of {width} columns are more than the {MAX_VALUES} values one call returns; sweep in batches (start=…)"
         )));
     }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if let Some(t) = threads
-        && (t == 0 || t > 4 * cores)
-    {
-        return Err(errors::value(format!(
-            "threads: give 1 to {} (4 per core on this machine's {cores})",
-            4 * cores
-        )));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| errors::value(format!("threads: {e}")))?;
+    let pool = pool(threads)?;
     let banding = percentiles.is_some();
     let series = (1 + base.outputs.len()) * f.len();
     // Columns filled a chunk of variants at a time: what is held beside
@@ -143,10 +131,7 @@ pub fn sweep<'py>(
                 index.push(r.index as i64);
                 values.clear();
                 values.extend(varied.columns.iter().map(|c| c.value(&r)));
-                r.scalars_into(n_modes, &mut values);
-                if let Some(e) = &exposure {
-                    e.values_into(&r.integrals, &mut values);
-                }
+                population::scalars_into(&r, n_modes, exposure.as_ref(), &mut values);
                 for (c, v) in columns.iter_mut().zip(&values) {
                     c.push(*v);
                 }
@@ -161,10 +146,11 @@ pub fn sweep<'py>(
     let mut names: Vec<String> = (varied.columns.iter())
         .map(|c| c.name(&m, &varied.vary))
         .collect();
-    names.extend(bodyvib_core::sweep::scalar_names(n_modes, &sweep_outputs));
-    if let Some(e) = &exposure {
-        names.extend(e.names().into_iter().map(|(n, _)| n));
-    }
+    names.extend(population::scalar_names(
+        n_modes,
+        &sweep_outputs,
+        exposure.as_ref(),
+    ));
     let out = PyDict::new(py);
     out.set_item("variant", numpy::PyArray1::from_vec(py, index))?;
     for (name, column) in names.iter().zip(columns) {
@@ -184,6 +170,24 @@ pub fn sweep<'py>(
         None => py.None().into_bound(py),
     };
     PyTuple::new(py, [out.into_any(), bands])
+}
+
+/// A thread pool of `threads` threads (default: every core), at most 4 a
+/// core.
+pub(crate) fn pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if let Some(t) = threads
+        && (t == 0 || t > 4 * cores)
+    {
+        return Err(errors::value(format!(
+            "threads: give 1 to {} (4 per core on this machine's {cores})",
+            4 * cores
+        )));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| errors::value(format!("threads: {e}")))
 }
 
 /// The exposure an input PSD (frequencies, levels) or an input class asks

@@ -150,6 +150,7 @@ fn a_model_that_is_not_affine_takes_the_general_path() {
     // which is T) find it between the grid's points, 2.1 % apart.
     let sweep = Sweep::new(&model, &vary, 1, &f).unwrap();
     let fn_hz = (50000.0f64 / 60.0).sqrt() / (2.0 * std::f64::consts::PI);
+    let mut worst_grid = 0.0f64;
     for i in 0..10 {
         let row = sweep.variant(i).unwrap();
         let z = row.values[0];
@@ -165,9 +166,11 @@ fn a_model_that_is_not_affine_takes_the_general_path() {
         assert!(close(row.peak_apparent_mass, 60.0 * t, 2e-4), "ζ {z}");
         let top = row.transmissibility_peaks[0];
         assert!(close(top.frequency_hz, fn_hz * r, 4e-4) && close(top.magnitude, t, 2e-4));
-        // The grid's own best point is further off than the refined peak.
-        assert!((top.grid_frequency_hz - fn_hz * r).abs() >= (top.frequency_hz - fn_hz * r).abs());
+        worst_grid = worst_grid.max((top.grid_frequency_hz / (fn_hz * r) - 1.0).abs());
     }
+    // The grid's own best points are off by up to half a spacing (1 %), ten
+    // times the refined peaks' 4·10⁻⁴ at worst.
+    assert!(worst_grid > 4e-3, "{worst_grid}");
 }
 
 #[test]

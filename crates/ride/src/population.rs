@@ -9,7 +9,7 @@
 
 use bodyvib_core::System;
 use bodyvib_core::sim::signal::Psd;
-use bodyvib_core::sweep::{Integral, Quadrature};
+use bodyvib_core::sweep::{Integral, Quadrature, Variant};
 use bodyvib_core::units::Motion;
 use bodyvib_exposure::Weighting;
 
@@ -159,4 +159,28 @@ impl Exposure {
             out.extend(seat);
         }
     }
+}
+
+/// A variant's scalars: its natural frequencies and peaks
+/// ([`Variant::scalars_into`]), then, under an input PSD, each output's a_w
+/// and SEAT ([`Exposure::values_into`]).
+pub fn scalars_into(v: &Variant, n_modes: usize, exposure: Option<&Exposure>, out: &mut Vec<f64>) {
+    v.scalars_into(n_modes, out);
+    if let Some(e) = exposure {
+        e.values_into(&v.integrals, out);
+    }
+}
+
+/// The names of [`scalars_into`]'s values, for a sweep with `outputs`
+/// (`bodyvib_core::sweep::Sweep::outputs`).
+pub fn scalar_names(
+    n_modes: usize,
+    outputs: &[(String, String)],
+    exposure: Option<&Exposure>,
+) -> Vec<String> {
+    let mut names = bodyvib_core::sweep::scalar_names(n_modes, outputs);
+    if let Some(e) = exposure {
+        names.extend(e.names().into_iter().map(|(n, _)| n));
+    }
+    names
 }

@@ -10,6 +10,7 @@ use bodyvib_core::frf::{Spacing, grid};
 use bodyvib_core::sensitivity::analysis::{Analysis, MAX_EVALUATIONS, Method, Report};
 use bodyvib_core::sensitivity::sobol::{self, Index};
 use bodyvib_core::sweep::{Sweep, Variant};
+use bodyvib_ride::population;
 
 use render::{Evaluations, csv, table};
 
@@ -67,10 +68,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     if let Some(e) = &exposure {
         sweep = sweep.with_quadrature(e.quadrature.clone())?;
     }
-    let mut names = bodyvib_core::sweep::scalar_names(n_modes, sweep.outputs());
-    if let Some(e) = &exposure {
-        names.extend(super::sweep::exposure::names(e).into_iter().map(|(n, _)| n));
-    }
+    let names = population::scalar_names(n_modes, sweep.outputs(), exposure.as_ref());
     if args.plot.is_some() && !names.contains(&args.plot_output) {
         bail!(
             "--plot-output {}: no such output (outputs: {})",
@@ -94,10 +92,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         .build()?;
     let mut progress = Progress::new(&format!("sensitivity {}", args.model));
     let scalars = |v: &Variant, out: &mut Vec<f64>| {
-        v.scalars_into(n_modes, out);
-        if let Some(e) = &exposure {
-            e.values_into(&v.integrals, out);
-        }
+        population::scalars_into(v, n_modes, exposure.as_ref(), out);
     };
     let analysis = Analysis {
         sweep: &sweep,

@@ -4,7 +4,6 @@
 
 use anyhow::{Result, anyhow};
 use bodyvib_core::System;
-use bodyvib_core::sweep::Variant;
 use bodyvib_exposure::Weighting;
 use bodyvib_ride::population::Exposure;
 
@@ -30,14 +29,4 @@ pub fn build(args: &ExposureArgs, sys: &System) -> Result<Option<Exposure>> {
         (None, None) => return Ok(None),
     };
     Ok(Some(Exposure::new(sys, &psd, weighting)))
-}
-
-/// The columns' names and units ([`Exposure::names`]).
-pub fn names(e: &Exposure) -> Vec<(String, String)> {
-    e.names()
-}
-
-/// A variant's values in the order of [`names`].
-pub fn values(e: &Exposure, v: &Variant, out: &mut Vec<f64>) {
-    e.values_into(&v.integrals, out);
 }

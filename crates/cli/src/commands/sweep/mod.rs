@@ -110,7 +110,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     if let Some(e) = &exposure {
         sweep = sweep.with_quadrature(e.quadrature.clone())?;
     }
-    let exposed = exposure.as_ref().map(exposure::names).unwrap_or_default();
+    let exposed = exposure.as_ref().map(|e| e.names()).unwrap_or_default();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()?;
@@ -298,10 +298,7 @@ fn columns(
     exposure: Option<&bodyvib_ride::population::Exposure>,
 ) -> Vec<f64> {
     let mut v: Vec<f64> = varied.iter().map(|c| c.value(r)).collect();
-    r.scalars_into(n_modes, &mut v);
-    if let Some(e) = exposure {
-        exposure::values(e, r, &mut v);
-    }
+    bodyvib_ride::population::scalars_into(r, n_modes, exposure, &mut v);
     v
 }
 
