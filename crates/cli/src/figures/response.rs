@@ -92,21 +92,7 @@ pub enum Phase {
     Unwrapped,
 }
 
-/// `deg` (°) along frequency with whole turns added where it jumps by more
-/// than half a turn between neighbours.
-pub fn unwrap_deg(deg: &[f64]) -> Vec<f64> {
-    let mut turns = 0.0;
-    let mut out = Vec::with_capacity(deg.len());
-    let mut last: Option<f64> = None;
-    for &d in deg {
-        if let Some(prev) = last.filter(|p| p.is_finite() && d.is_finite()) {
-            turns += -360.0 * ((d - prev) / 360.0).round();
-        }
-        out.push(d + turns);
-        last = Some(d);
-    }
-    out
-}
+pub use bodyvib_core::frf::unwrap_deg;
 
 /// "a", "a and b", "a, b and c": the models' names for a title.
 pub fn names(models: &[&str]) -> String {
@@ -364,17 +350,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn unwrapping_removes_whole_turns_only() {
-        // A phase falling steadily by 50° a step, as wrapped into ±180°.
-        let true_deg: Vec<f64> = (0..20).map(|k| -50.0 * f64::from(k)).collect();
-        let wrapped: Vec<f64> = true_deg
-            .iter()
-            .map(|d| (d + 180.0).rem_euclid(360.0) - 180.0)
-            .collect();
-        let un = unwrap_deg(&wrapped);
-        for (a, b) in un.iter().zip(&true_deg) {
-            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
-        }
+    fn names_are_joined_for_a_title() {
         assert_eq!(names(&["a", "b", "c"]), "a, b and c");
         assert_eq!(names(&["a"]), "a");
     }

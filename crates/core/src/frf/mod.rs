@@ -289,6 +289,29 @@ pub(crate) fn common_unit(sys: &System) -> String {
     }
 }
 
+/// `deg` (°) along frequency with whole turns added where it jumps by more
+/// than half a turn between neighbours: a phase continuous along frequency
+/// (a jump of more than 180° is taken as a whole turn added or lost).
+///
+/// # Example
+/// ```
+/// // −170° then 170°: a fall of 20°, not a rise of 340°.
+/// assert_eq!(bodyvib_core::frf::unwrap_deg(&[-170.0, 170.0]), vec![-170.0, -190.0]);
+/// ```
+pub fn unwrap_deg(deg: &[f64]) -> Vec<f64> {
+    let mut turns = 0.0;
+    let mut out = Vec::with_capacity(deg.len());
+    let mut last: Option<f64> = None;
+    for &d in deg {
+        if let Some(prev) = last.filter(|p| p.is_finite() && d.is_finite()) {
+            turns += -360.0 * ((d - prev) / 360.0).round();
+        }
+        out.push(d + turns);
+        last = Some(d);
+    }
+    out
+}
+
 /// Magnitude and phase in degrees in (−180, 180].
 pub fn polar_deg(z: c64) -> (f64, f64) {
     let mut phase = z.im.atan2(z.re).to_degrees();
@@ -301,6 +324,20 @@ pub fn polar_deg(z: c64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn unwrapping_removes_whole_turns_only() {
+        // A phase falling steadily by 50° a step, as wrapped into ±180°.
+        let true_deg: Vec<f64> = (0..20).map(|k| -50.0 * f64::from(k)).collect();
+        let wrapped: Vec<f64> = true_deg
+            .iter()
+            .map(|d| (d + 180.0).rem_euclid(360.0) - 180.0)
+            .collect();
+        let un = unwrap_deg(&wrapped);
+        for (a, b) in un.iter().zip(&true_deg) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+    }
 
     #[test]
     fn phase_is_in_the_half_open_interval() {

@@ -18,9 +18,11 @@ use crate::figures;
 use crate::output::emit;
 use crate::table::num;
 
+mod day;
 mod exposure;
 mod responses;
 mod sections;
+mod tasks;
 use responses::*;
 use sections::*;
 
