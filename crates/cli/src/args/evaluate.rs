@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use super::{OutputArgs, ShockArgs, ShowFormat};
+use super::{OutputArgs, ShockArgs};
 
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
@@ -57,8 +57,17 @@ pub struct EvaluateArgs {
     /// Skip the one-third-octave spectra.
     #[arg(long)]
     pub no_spectrum: bool,
-    #[arg(long, value_enum, default_value_t = ShowFormat::Table)]
-    pub format: ShowFormat,
+    #[arg(long, value_enum, default_value_t = EvaluateFormat::Table)]
+    pub format: EvaluateFormat,
+    /// Each file is a record of its own, not a task of one day: evaluated
+    /// in parallel on every core (--threads), one result a file in the
+    /// order given, as it is done; a file that fails is reported as such
+    /// and the others go on (the exit status is then 1).
+    #[arg(long)]
+    pub per_file: bool,
+    /// Threads of --per-file (default: every core).
+    #[arg(long, value_name = "N", requires = "per_file")]
+    pub threads: Option<usize>,
     /// Also draw each axis to FILE (.svg or .png): the weighted
     /// acceleration with its running r.m.s. and MTVV, the one-third-octave
     /// spectrum and the weighting curve.
@@ -90,4 +99,15 @@ pub enum ContextArg {
     /// Railway ride comfort, EN 12299: floor x, y (Wd), z (Wb); seat_x,
     /// seat_y (Wd), seat_z (Wb); back_x (Wc): N_MV, N_VA, N_VD, C_C(t).
     RailComfort,
+}
+
+/// How `evaluate` writes its result.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum EvaluateFormat {
+    /// Aligned, for people.
+    Table,
+    /// JSON, for programs.
+    Json,
+    /// JSON, one line a result (with --per-file, one line a file).
+    Jsonl,
 }

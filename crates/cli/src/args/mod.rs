@@ -16,7 +16,7 @@ mod signal;
 mod simulate;
 mod sweep;
 
-pub use evaluate::{ContextArg, EvaluateArgs};
+pub use evaluate::{ContextArg, EvaluateArgs, EvaluateFormat};
 pub use fit::{FitArgs, FitFormat};
 pub use frf::{FrfArgs, SpacingArg};
 pub use report::ReportArgs;

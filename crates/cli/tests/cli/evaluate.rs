@@ -1641,3 +1641,97 @@ fn a_record_streams_from_standard_input() {
     // A device named as a file is refused, pointing to `-`.
     bodyvib(&["evaluate", "/dev/zero", "--fs", "1000"]).error_with(&["`-` reads standard input"]);
 }
+
+// ------------------------------------------------------------- --per-file
+
+/// `--per-file`: each file its own day, in the order given whatever the
+/// threads, each result the one `evaluate FILE` gives alone and a sine's
+/// closed form (A/√2)|Wk(f)|; a bad file's error in its place while the
+/// others go on, and a non-zero exit.
+#[test]
+fn per_file_results_are_each_files_own_in_order() {
+    let dir = Dir::new();
+    let cases = [(1.0, 4.0), (0.5, 8.0), (2.0, 2.0), (0.8, 12.5)];
+    let mut paths = Vec::new();
+    for (k, &(a, f)) in cases.iter().enumerate() {
+        let z = sine(FS, 20.0, a, f);
+        paths.push(s(&csv_with_time(
+            &dir,
+            &format!("r{k}.csv"),
+            FS,
+            &[("z", &z)],
+        )));
+    }
+    let files: Vec<&str> = paths.iter().map(String::as_str).collect();
+    let mut args = files.clone();
+    args.extend(["--per-file", "--format", "jsonl"]);
+    let one = evaluate(&[&args[..], &["--threads", "1"]].concat())
+        .ok()
+        .to_string();
+    let two = evaluate(&[&args[..], &["--threads", "2"]].concat())
+        .ok()
+        .to_string();
+    assert_eq!(one, two);
+    let lines: Vec<Value> = one
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), cases.len());
+    for ((line, path), &(a, hz)) in lines.iter().zip(&files).zip(&cases) {
+        assert_eq!(line["file"], *path);
+        let alone = evaluate_json(&[path]);
+        assert_eq!(line["axes"], alone["axes"], "{path}");
+        assert_eq!(line["a8"], alone["a8"], "{path}");
+        let a_w = f(&line["axes"][0], "a_w");
+        close(path, a_w, a / SQRT_2 * wk(hz), 0.01);
+    }
+    // --format json: one array of the same results.
+    let mut args = files.clone();
+    args.extend(["--per-file", "--format", "json"]);
+    let array = evaluate(&args).json();
+    assert_eq!(array.as_array().unwrap().len(), cases.len());
+    assert_eq!(array[2]["axes"], lines[2]["axes"]);
+    // A bad file among them.
+    let bad = s(&dir.write("bad.csv", "t,z\n0,1\nx,2\n"));
+    let run = evaluate(&[files[0], &bad, files[1], "--per-file", "--format", "jsonl"]);
+    assert!(!run.success());
+    let out: Vec<Value> = run
+        .stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(out.len(), 3);
+    assert_eq!(out[1]["file"], bad.as_str());
+    assert!(
+        out[1]["error"]
+            .as_str()
+            .unwrap()
+            .contains("line 3: `x` is not a number"),
+        "{}",
+        out[1]
+    );
+    assert_eq!(out[2]["axes"], lines[1]["axes"]);
+    assert!(
+        run.stderr.contains("1 of 3 files could not be evaluated"),
+        "{}",
+        run.stderr
+    );
+}
+
+#[test]
+fn per_file_errors() {
+    let dir = Dir::new();
+    let z = sine(FS, 5.0, 1.0, 4.0);
+    let p = s(&csv_with_time(&dir, "r.csv", FS, &[("z", &z)]));
+    let with = |more: &[&str]| evaluate(&[&[p.as_str(), "--per-file"][..], more].concat());
+    with(&["--context", "shock"]).error_with(&["--per-file: ISO 2631-5"]);
+    with(&["--iso2631-5"]).error_with(&["--per-file: ISO 2631-5"]);
+    with(&["--context", "rail-comfort"]).error_with(&["--per-file: --context rail-comfort"]);
+    with(&["--plot", "x.svg"]).error_with(&["--per-file: --plot and --export-weighted"]);
+    with(&["--threads", "0"]).error_with(&["--threads 0: give 1 to"]);
+    with(&["--duration", "1h,2h"])
+        .error_with(&["--duration: 2 durations for 1 files; give one for all, or one per file"]);
+    with(&["--tau", "0"]).error_with(&["--tau: τ = 0 s is not a positive time"]);
+    evaluate(&["-", "--per-file"]).error_with(&["-: --per-file reads files, not standard input"]);
+    evaluate(&[&p, "--threads", "2"]).error_with(&["--per-file"]);
+}

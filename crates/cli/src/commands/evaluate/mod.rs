@@ -2,6 +2,7 @@
 //! flags, evaluate each record (`bodyvib_exposure::evaluate`), assess the
 //! day (`bodyvib_exposure::assess`), render (`render`).
 
+mod per_file;
 mod render;
 mod shock;
 
@@ -16,7 +17,7 @@ use bodyvib_exposure::record::{ReadOptions, open, parse_duration};
 use bodyvib_exposure::{ExposureError, Weighting};
 
 use super::export::Export;
-use crate::args::{ContextArg, EvaluateArgs, ShowFormat};
+use crate::args::{ContextArg, EvaluateArgs, EvaluateFormat};
 use crate::output::emit;
 use crate::progress::Progress;
 use render::to_table;
@@ -34,6 +35,9 @@ pub fn context_of(c: ContextArg) -> Context {
 }
 
 pub fn run(args: &EvaluateArgs) -> Result<()> {
+    if args.per_file {
+        return per_file::run(args);
+    }
     let context = context_of(args.context);
     let shock = args.context == ContextArg::Shock || args.iso2631_5;
     let person = shock
@@ -163,7 +167,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     };
     let report = assess(context, records);
     let text = match args.format {
-        ShowFormat::Json => {
+        EvaluateFormat::Json | EvaluateFormat::Jsonl => {
             let mut v = serde_json::to_value(report.with_files(&files))?;
             if let (Some(day), Some(map)) = (&day, v.as_object_mut()) {
                 map.insert("iso2631_5".into(), serde_json::to_value(day)?);
@@ -171,9 +175,13 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
             if let (Some(r), Some(map)) = (&rail, v.as_object_mut()) {
                 map.insert("en12299".into(), serde_json::to_value(r)?);
             }
-            format!("{}\n", serde_json::to_string_pretty(&v)?)
+            if args.format == EvaluateFormat::Jsonl {
+                format!("{}\n", serde_json::to_string(&v)?)
+            } else {
+                format!("{}\n", serde_json::to_string_pretty(&v)?)
+            }
         }
-        ShowFormat::Table => {
+        EvaluateFormat::Table => {
             let mut t = to_table(&report, &files);
             if let Some(day) = &day {
                 t.push_str(&super::shock::table(day, &files));
