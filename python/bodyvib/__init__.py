@@ -195,6 +195,15 @@ def _warn_bare_duration(path: Any, duration: Any, report: ExposureReport) -> Non
         )
 
 
+def _psd_points(psd):
+    """A PSD given as a pair of sequences (frequencies in Hz, levels) as two
+    lists of floats for the native call; None stays None."""
+    if psd is None:
+        return None
+    frequency_hz, level = psd
+    return ([float(x) for x in frequency_hz], [float(x) for x in level])
+
+
 def sweep(
     model: Model,
     vary: Mapping[str, Union[Tuple[float, float], str]],
@@ -242,9 +251,7 @@ def sweep(
     percentiles of each response magnitude per frequency, columns ``f_hz``,
     ``apparent_mass_p5`` … and ``<output>_p5`` … as ``sweep --bands``
     writes them (each within 0.39 % of the exact order statistic)."""
-    if psd is not None:
-        frequency_hz, level = psd
-        psd = ([float(x) for x in frequency_hz], [float(x) for x in level])
+    psd = _psd_points(psd)
     columns, bands = _native.sweep(
         model, dict(vary), samples, seed, points, start, threads, part, from_mass,
         from_stature, psd, input_class, weighting,
@@ -297,9 +304,7 @@ def sensitivity(
     ``outputs[name]`` is a list of ``{"input", "first", "first_ci",
     "total", "total_ci"}`` (Sobol; ``None`` for an output that does not
     vary) or ``{"input", "mu", "mu_star", "sigma"}`` (Morris)."""
-    if psd is not None:
-        frequency_hz, level = psd
-        psd = ([float(x) for x in frequency_hz], [float(x) for x in level])
+    psd = _psd_points(psd)
     return _json.loads(_native.sensitivity(
         model, dict(vary), samples, method, bootstrap, levels, seed, points, curves, threads,
         part, from_mass, from_stature, psd, input_class, weighting,

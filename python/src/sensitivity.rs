@@ -3,7 +3,6 @@
 //! as the JSON `bodyvib sensitivity --format json` writes.
 
 use bodyvib_core::frf::{Spacing, grid};
-use bodyvib_core::scaling::Person;
 use bodyvib_core::sensitivity::analysis::{Analysis, AnalysisRunError, Method};
 use bodyvib_core::sweep::{Sweep, Variant};
 use bodyvib_ride::population;
@@ -55,11 +54,7 @@ pub fn sensitivity(
         ));
     }
     let mut m = (*model.get().model).clone();
-    let from = Person {
-        body_mass_kg: from_mass,
-        stature_m: from_stature,
-    };
-    let varied = crate::vary::read(&mut m, vary, part.as_deref(), from)?;
+    let varied = crate::vary::read(&mut m, vary, part.as_deref(), (from_mass, from_stature))?;
     // One input per draw, named as the command line names them.
     let inputs: Vec<String> = (varied.columns.iter())
         .map(|c| c.name(&m, &varied.vary))

@@ -5,16 +5,14 @@
 //! are the same rows whichever batch computes them.
 
 use bodyvib_core::frf::{Spacing, grid};
-use bodyvib_core::scaling::Person;
 use bodyvib_core::sim::signal::Psd;
-use bodyvib_core::sweep::band_table::{BandTable, check_percentiles, push_curves};
+use bodyvib_core::sweep::band_table::{BandTable, check_percentiles, gather};
 use bodyvib_core::sweep::bands::Bands;
-use bodyvib_core::sweep::{Sweep, SweepError, Variant};
+use bodyvib_core::sweep::{Sweep, SweepError};
 use bodyvib_exposure::Weighting;
 use bodyvib_ride::population::{self, Exposure};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use rayon::prelude::*;
 
 use crate::arrays::floats;
 use crate::errors;
@@ -54,11 +52,7 @@ pub fn sweep<'py>(
     percentiles: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let mut m = (*model.get().model).clone();
-    let from = Person {
-        body_mass_kg: from_mass,
-        stature_m: from_stature,
-    };
-    let varied = crate::vary::read(&mut m, vary, part.as_deref(), from)?;
+    let varied = crate::vary::read(&mut m, vary, part.as_deref(), (from_mass, from_stature))?;
     if samples == 0 {
         return Err(errors::value("samples: ask for at least one variant"));
     }
@@ -106,32 +100,22 @@ pub fn sweep<'py>(
         sweep_outputs = sweep.outputs().to_vec();
         for from in (start..start + samples).step_by(CHUNK) {
             let to = (from + CHUNK).min(start + samples);
-            let empty = || (Vec::new(), Bands::new(gathered.series()), Vec::new());
-            let (rows, part, _) = pool.install(|| {
-                (from..to)
-                    .into_par_iter()
-                    .with_min_len(1024)
-                    .try_fold(empty, |(mut rows, mut counts, mut scratch), i| {
-                        let mut v: Variant = sweep.variant(i)?;
-                        if let Some(c) = v.curves.take() {
-                            push_curves(&mut counts, &c, &mut scratch)?;
-                        }
-                        rows.push(v);
-                        Ok::<_, SweepError>((rows, counts, scratch))
-                    })
-                    .try_reduce(empty, |(mut rows, mut counts, s), (more, other, _)| {
-                        rows.extend(more);
-                        counts.merge(&other)?;
-                        Ok((rows, counts, s))
-                    })
+            let (rows, part) = pool.install(|| {
+                gather(
+                    from..to,
+                    gathered.series(),
+                    |i| sweep.variant(i),
+                    |v| -> Result<(i64, Vec<f64>), SweepError> {
+                        let mut values = Vec::with_capacity(width);
+                        values.extend(varied.columns.iter().map(|c| c.value(v)));
+                        population::scalars_into(v, n_modes, exposure.as_ref(), &mut values);
+                        Ok((v.index as i64, values))
+                    },
+                )
             })?;
             gathered.merge(&part)?;
-            let mut values = Vec::with_capacity(width);
-            for r in rows {
-                index.push(r.index as i64);
-                values.clear();
-                values.extend(varied.columns.iter().map(|c| c.value(&r)));
-                population::scalars_into(&r, n_modes, exposure.as_ref(), &mut values);
+            for (i, values) in rows {
+                index.push(i);
                 for (c, v) in columns.iter_mut().zip(&values) {
                     c.push(*v);
                 }

@@ -19,13 +19,18 @@ pub struct Varied {
 }
 
 /// Reads `vary` for `m` (which gains an attachment's lifted parameters),
-/// a person's draws scaling `part` for the person `from`.
+/// a person's draws scaling `part` for the person of body mass and
+/// stature `from` (kg, m; its file's `[subject]` where `None`).
 pub fn read(
     m: &mut bodyvib_core::Model,
     vary: &Bound<'_, PyDict>,
     part: Option<&str>,
-    from: Person,
+    (body_mass_kg, stature_m): (Option<f64>, Option<f64>),
 ) -> PyResult<Varied> {
+    let from = Person {
+        body_mass_kg,
+        stature_m,
+    };
     let mut specs: Vec<(String, Distribution, Option<Quantity>)> = Vec::new();
     for (k, v) in vary.iter() {
         let name: String = k

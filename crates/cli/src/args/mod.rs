@@ -133,6 +133,16 @@ pub struct PersonArgs {
     pub from_stature: Option<f64>,
 }
 
+impl PersonArgs {
+    /// The person the flags give (what they leave out is `None`).
+    pub fn person(&self) -> bodyvib_core::scaling::Person {
+        bodyvib_core::scaling::Person {
+            body_mass_kg: self.from_mass,
+            stature_m: self.from_stature,
+        }
+    }
+}
+
 /// An input PSD each variant's outputs are evaluated under (`sweep`,
 /// `sensitivity`): each output's a_w, and SEAT where it moves as the
 /// input does.

@@ -215,6 +215,26 @@ pub fn class_arg(
     })
 }
 
+/// The most threads a command starts, per core.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// The thread pool of `--threads` (default: every core), refused as
+/// `--threads N: give 1 to …` beyond [`THREADS_PER_CORE`] a core.
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if let Some(t) = threads
+        && (t == 0 || t > THREADS_PER_CORE * cores)
+    {
+        anyhow::bail!(
+            "--threads {t}: give 1 to {} ({THREADS_PER_CORE} per core on this machine's {cores})",
+            THREADS_PER_CORE * cores
+        );
+    }
+    Ok(rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()?)
+}
+
 /// What to do about a frequency-domain analysis of a nonlinear model.
 pub const LINEAR_PART_HINT: &str =
     "pass --linear-part to analyse its linear part (stops open, no friction)";

@@ -25,10 +25,7 @@ pub fn run(args: &ScaleArgs) -> Result<()> {
         body_mass_kg: Some(body_mass),
         stature_m: args.stature,
     };
-    let from = Person {
-        body_mass_kg: args.reference.from_mass,
-        stature_m: args.reference.from_stature,
-    };
+    let from = args.reference.person();
     let s = scale(&model, part, to, from).map_err(|e| {
         let hint = match e {
             ScaleError::NoStature { .. } => ", or give --from-stature M",

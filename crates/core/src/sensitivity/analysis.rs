@@ -255,21 +255,22 @@ impl Analysis<'_> {
         if evaluations > MAX_EVALUATIONS {
             return Err(AnalysisRunError::TooMany { evaluations });
         }
-        let (points, screen) = match self.method {
-            Method::Sobol { samples, .. } => (
-                sobol::design(k, samples, self.seed)
-                    .map_err(AnalysisRunError::Design)?
-                    .points,
-                None,
+        let planned = match self.method {
+            Method::Sobol { samples, bootstrap } => Planned::Sobol(
+                sobol::design(k, samples, self.seed).map_err(AnalysisRunError::Design)?,
+                bootstrap,
             ),
             Method::Morris {
                 trajectories,
                 levels,
-            } => {
-                let d = morris::design(k, trajectories, levels, self.seed)
-                    .map_err(AnalysisRunError::Design)?;
-                (d.points.clone(), Some(d))
-            }
+            } => Planned::Morris(
+                morris::design(k, trajectories, levels, self.seed)
+                    .map_err(AnalysisRunError::Design)?,
+            ),
+        };
+        let points = match &planned {
+            Planned::Sobol(d, _) => &d.points,
+            Planned::Morris(d) => &d.points,
         };
         let per_row = match self.method {
             Method::Sobol { .. } => k + 2,
@@ -340,16 +341,12 @@ impl Analysis<'_> {
             output: output.to_string(),
             source,
         };
-        Ok(match self.method {
-            Method::Sobol { samples, bootstrap } => {
-                let d = sobol::Design {
-                    k,
-                    n: samples,
-                    points,
-                };
+        Ok(match &planned {
+            Planned::Sobol(d, bootstrap) => {
+                let bootstrap = *bootstrap;
                 let mut outputs = BTreeMap::new();
                 for (name, y) in self.names.iter().zip(&columns) {
-                    let value = match sobol::indices(&d, y, bootstrap, self.seed) {
+                    let value = match sobol::indices(d, y, bootstrap, self.seed) {
                         Ok(ix) => Some(
                             ix.iter()
                                 .zip(self.inputs)
@@ -371,7 +368,7 @@ impl Analysis<'_> {
                 Report::Sobol(SobolReport {
                     model: self.model.clone(),
                     inputs: self.inputs.to_vec(),
-                    base_samples: samples,
+                    base_samples: d.n,
                     evaluations: d.points.len(),
                     bootstrap,
                     seed: self.seed,
@@ -379,14 +376,10 @@ impl Analysis<'_> {
                     curves: curves.then(|| curve_indices(&acc, &curve_names, grid, k)),
                 })
             }
-            Method::Morris {
-                trajectories,
-                levels,
-            } => {
-                let d = screen.ok_or_else(|| AnalysisRunError::Stopped("no design".into()))?;
+            Planned::Morris(d) => {
                 let mut outputs = BTreeMap::new();
                 for (name, y) in self.names.iter().zip(&columns) {
-                    let e = morris::effects(&d, y).map_err(|e| output_error(name, e))?;
+                    let e = morris::effects(d, y).map_err(|e| output_error(name, e))?;
                     let rows = e
                         .iter()
                         .zip(self.inputs)
@@ -402,8 +395,8 @@ impl Analysis<'_> {
                 Report::Morris(MorrisReport {
                     model: self.model.clone(),
                     inputs: self.inputs.to_vec(),
-                    trajectories,
-                    levels,
+                    trajectories: d.r,
+                    levels: d.levels,
                     evaluations: d.points.len(),
                     seed: self.seed,
                     outputs,
@@ -411,6 +404,14 @@ impl Analysis<'_> {
             }
         })
     }
+}
+
+/// The design made for a [`Method`].
+enum Planned {
+    /// Saltelli's, with the bootstrap resamples.
+    Sobol(sobol::Design, usize),
+    /// Morris's trajectories.
+    Morris(morris::Design),
 }
 
 /// `x`, or `None` where it is not finite (JSON has no NaN).

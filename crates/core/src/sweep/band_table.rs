@@ -4,8 +4,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Curves;
+use rayon::prelude::*;
+
 use super::bands::{Bands, BandsError};
+use super::{Curves, Variant};
 
 /// Most percentiles one sweep gathers.
 pub const MAX_PERCENTILES: usize = 99;
@@ -66,6 +68,47 @@ pub fn push_curves(bands: &mut Bands, c: &Curves, row: &mut Vec<f64>) -> Result<
         row.extend_from_slice(o);
     }
     bands.push(row)
+}
+
+/// The fewest variants a thread takes at a time (each part's bands are
+/// merged once).
+const MIN_SPLIT: usize = 1024;
+
+/// Variants `range` computed in parallel on the current rayon pool: each
+/// made by `make(i)`, its curves (when kept) counted into bands of
+/// `series` series (0: none), and turned into `row`; the rows in order,
+/// and the bands, which do not depend on how the range was split.
+///
+/// # Errors
+/// The first error of `make` or `row`, or a [`BandsError`] from counting.
+pub fn gather<T, E>(
+    range: std::ops::Range<usize>,
+    series: usize,
+    make: impl Fn(usize) -> Result<Variant, E> + Sync,
+    row: impl Fn(&Variant) -> Result<T, E> + Sync,
+) -> Result<(Vec<T>, Bands), E>
+where
+    T: Send,
+    E: From<BandsError> + Send,
+{
+    let empty = || (Vec::new(), Bands::new(series), Vec::new());
+    let (rows, bands, _) = range
+        .into_par_iter()
+        .with_min_len(MIN_SPLIT)
+        .try_fold(empty, |(mut rows, mut counts, mut scratch), i| {
+            let v = make(i)?;
+            if let (true, Some(c)) = (series > 0, &v.curves) {
+                push_curves(&mut counts, c, &mut scratch)?;
+            }
+            rows.push(row(&v)?);
+            Ok::<_, E>((rows, counts, scratch))
+        })
+        .try_reduce(empty, |(mut rows, mut counts, s), (more, other, _)| {
+            rows.extend(more);
+            counts.merge(&other)?;
+            Ok((rows, counts, s))
+        })?;
+    Ok((rows, bands))
 }
 
 /// The curves of a sweep and the percentiles of each at each frequency.

@@ -21,9 +21,6 @@ use crate::progress::Progress;
 /// while one slow file finishes, few enough that results do not pile up.
 const WINDOW_PER_THREAD: usize = 4;
 
-/// The most threads, per core.
-const THREADS_PER_CORE: usize = 4;
-
 pub(super) fn run(args: &EvaluateArgs) -> Result<()> {
     if args.context == ContextArg::Shock || args.iso2631_5 {
         bail!(
@@ -46,15 +43,7 @@ pub(super) fn run(args: &EvaluateArgs) -> Result<()> {
             p.display()
         );
     }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if let Some(t) = args.threads
-        && (t == 0 || t > THREADS_PER_CORE * cores)
-    {
-        bail!(
-            "--threads {t}: give 1 to {} ({THREADS_PER_CORE} per core on this machine's {cores})",
-            THREADS_PER_CORE * cores
-        );
-    }
+    let pool = crate::commands::thread_pool(args.threads)?;
     let durations = args
         .duration
         .iter()
@@ -91,9 +80,6 @@ pub(super) fn run(args: &EvaluateArgs) -> Result<()> {
             sensitivity: args.sensitivity,
         },
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()?;
     let window = WINDOW_PER_THREAD * pool.current_num_threads();
     let mut out = Rows::open(args.out.output.as_deref())?;
     let mut progress = Progress::new("evaluate --per-file");

@@ -21,12 +21,7 @@ use crate::progress::Progress;
 
 pub fn run(args: &SensitivityArgs) -> Result<()> {
     let (mut model, sys) = load(&args.model)?;
-    let part = vary::person_part(&model, args.reference.part.as_deref());
-    let from = bodyvib_core::scaling::Person {
-        body_mass_kg: args.reference.from_mass,
-        stature_m: args.reference.from_stature,
-    };
-    let varied = vary::build(&mut model, &args.vary, part, from)?;
+    let varied = vary::build(&mut model, &args.vary, &args.reference)?;
     let k = varied.labels.len();
     let per_row = match args.method {
         MethodArg::Sobol => k + 2,
@@ -49,15 +44,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
             sobol::MAX_BOOTSTRAP
         );
     }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if let Some(t) = args.threads
-        && (t == 0 || t > 4 * cores)
-    {
-        bail!(
-            "--threads {t}: give 1 to {} (4 per core on this machine's {cores})",
-            4 * cores
-        );
-    }
+    let pool = crate::commands::thread_pool(args.threads)?;
     if let Some(p) = &args.plot {
         crate::figures::check_path(p)?;
     }
@@ -87,9 +74,6 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         },
     };
     let mut log = Evaluations::open(args, &varied.labels, &names)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()?;
     let mut progress = Progress::new(&format!("sensitivity {}", args.model));
     let scalars = |v: &Variant, out: &mut Vec<f64>| {
         population::scalars_into(v, n_modes, exposure.as_ref(), out);

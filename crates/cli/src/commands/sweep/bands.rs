@@ -3,9 +3,7 @@
 //! gathered as the variants are computed ([`bodyvib_core::sweep::bands`]).
 
 use anyhow::{Result, anyhow, bail};
-use bodyvib_core::sweep::Variant;
-use bodyvib_core::sweep::band_table::{check_percentiles, push_curves};
-use bodyvib_core::sweep::bands::Bands;
+use bodyvib_core::sweep::band_table::check_percentiles;
 
 pub use bodyvib_core::sweep::band_table::{BandTable as Table, label};
 
@@ -28,18 +26,6 @@ pub(super) fn check_output(path: &std::path::Path) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// Counts variant `v`'s curves into `bands` (`row` is scratch).
-///
-/// # Errors
-/// When the variant kept no curves, or a magnitude is not finite.
-pub(super) fn push(bands: &mut Bands, v: &Variant, row: &mut Vec<f64>) -> Result<()> {
-    let c = v
-        .curves
-        .as_ref()
-        .ok_or_else(|| anyhow!("variant {}: no curves kept for the bands", v.index))?;
-    push_curves(bands, c, row).map_err(|e| anyhow!("variant {}: bands: {e}", v.index))
 }
 
 /// The bands as CSV: `f_hz`, then `<curve>_p<P>` for each curve and

@@ -7,9 +7,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{Result, anyhow, bail};
 use bodyvib_core::frf::{Spacing, grid};
+use bodyvib_core::sweep::band_table::gather;
 use bodyvib_core::sweep::bands::Bands;
 use bodyvib_core::sweep::{Sweep, Variant};
-use rayon::prelude::*;
 
 use super::{in_model, load};
 
@@ -33,13 +33,6 @@ const CHUNK: usize = 1 << 14;
 /// variant on 200 points) is held for a chunk at a time.
 const CHUNK_CURVES: usize = 1 << 10;
 
-/// The fewest variants a thread takes at a time (each part's bands are
-/// merged once).
-const MIN_SPLIT: usize = 1024;
-
-/// The most threads a sweep starts, per core.
-const THREADS_PER_CORE: usize = 4;
-
 pub fn run(args: &SweepArgs) -> Result<()> {
     let (mut model, sys) = load(&args.model)?;
     let mut table = None;
@@ -59,14 +52,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 vary,
             }
         }
-        None => {
-            let part = vary::person_part(&model, args.reference.part.as_deref());
-            let from = bodyvib_core::scaling::Person {
-                body_mass_kg: args.reference.from_mass,
-                stature_m: args.reference.from_stature,
-            };
-            vary::build(&mut model, &args.vary, part, from)?
-        }
+        None => vary::build(&mut model, &args.vary, &args.reference)?,
     };
     if args.samples == 0 {
         bail!("--samples 0: ask for at least one variant");
@@ -77,15 +63,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             args.samples
         );
     }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if let Some(t) = args.threads
-        && (t == 0 || t > THREADS_PER_CORE * cores)
-    {
-        bail!(
-            "--threads {t}: give 1 to {} ({THREADS_PER_CORE} per core on this machine's {cores})",
-            THREADS_PER_CORE * cores
-        );
-    }
+    let pool = crate::commands::thread_pool(args.threads)?;
     let banding = args.bands.is_some() || args.plot.is_some();
     if banding {
         bands::check(&args.percentiles)?;
@@ -111,9 +89,6 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         sweep = sweep.with_quadrature(e.quadrature.clone())?;
     }
     let exposed = exposure.as_ref().map(|e| e.names()).unwrap_or_default();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()?;
     let mut header = String::from("variant");
     for c in &varied {
         header.push(',');
@@ -190,40 +165,29 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
         // Each row is formatted, and its curves counted, where it is
         // computed, in parallel; the parts are joined in order.
-        let empty = || (Vec::new(), Bands::new(series), Vec::new());
-        let (rows, part, _) = pool.install(|| {
-            (start..end)
-                .into_par_iter()
-                .with_min_len(MIN_SPLIT)
-                .try_fold(
-                    empty,
-                    |(mut rows, mut counts, mut scratch), i| -> Result<_> {
-                        let v = match &given {
-                            Some(rows) => sweep.variant_of(i, rows[i - start].clone()),
-                            None => sweep.variant(i),
-                        }?;
-                        if banding {
-                            bands::push(&mut counts, &v, &mut scratch)?;
-                        }
-                        let values =
-                            plotting.then(|| columns(&v, &varied, n_modes, exposure.as_ref()));
-                        let text = row(&v, &varied, n_modes, exposure.as_ref());
-                        let curve = writing_curves.then(|| curves::format(&v, &f));
-                        rows.push((text, values, curve));
-                        let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-                        if (d.is_multiple_of(64) || Some(d) == total)
-                            && let Ok(mut p) = progress.lock()
-                        {
-                            p.update(d, total);
-                        }
-                        Ok((rows, counts, scratch))
-                    },
-                )
-                .try_reduce(empty, |(mut rows, mut counts, s), (more, other, _)| {
-                    rows.extend(more);
-                    counts.merge(&other)?;
-                    Ok((rows, counts, s))
-                })
+        let (rows, part) = pool.install(|| {
+            gather(
+                start..end,
+                series,
+                |i| -> Result<Variant> {
+                    Ok(match &given {
+                        Some(rows) => sweep.variant_of(i, rows[i - start].clone()),
+                        None => sweep.variant(i),
+                    }?)
+                },
+                |v| -> Result<_> {
+                    let values = plotting.then(|| columns(v, &varied, n_modes, exposure.as_ref()));
+                    let text = row(v, &varied, n_modes, exposure.as_ref());
+                    let curve = writing_curves.then(|| curves::format(v, &f));
+                    let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    if (d.is_multiple_of(64) || Some(d) == total)
+                        && let Ok(mut p) = progress.lock()
+                    {
+                        p.update(d, total);
+                    }
+                    Ok((text, values, curve))
+                },
+            )
         })?;
         gathered.merge(&part)?;
         for (r, values, curve) in &rows {

@@ -5,7 +5,7 @@
 
 use anyhow::{Result, anyhow, bail};
 use bodyvib_core::Model;
-use bodyvib_core::scaling::{self, People, Person, Quantity};
+use bodyvib_core::scaling::{self, People, Quantity};
 pub(crate) use bodyvib_core::sweep::Column;
 use bodyvib_core::sweep::Vary;
 
@@ -31,13 +31,15 @@ pub(crate) fn person_part<'a>(model: &Model, given: Option<&'a str>) -> Option<&
 }
 
 /// Every `--vary` spec, in order, with the person the model (its part
-/// `part`) stands for from `from` or its file (a person's draws need it).
+/// `--part`, else its `occupant`) stands for from `reference` or its file
+/// (a person's draws need it).
 pub(crate) fn build(
     model: &mut Model,
     specs: &[String],
-    part: Option<&str>,
-    from: Person,
+    reference: &crate::args::PersonArgs,
 ) -> Result<Varied> {
+    let part = person_part(model, reference.part.as_deref());
+    let from = reference.person();
     let mut out = Varied {
         vary: Vec::new(),
         labels: Vec::new(),
