@@ -227,8 +227,16 @@ impl Model {
                 ));
             }
         }
-        // Cholesky by hand so the failing pivot names its coordinate; a pivot
-        // lost to rounding (relative 1e-12 of the diagonal) counts as zero.
+        // faer's blocked factor first: a pivot lost to rounding (relative
+        // 1e-12 of the diagonal) counts as zero. Only a mass matrix that
+        // fails is factored again by hand, so that the failing pivot names
+        // its coordinate.
+        if let Ok(llt) = m.llt(faer::Side::Lower) {
+            let l = llt.L();
+            if (0..n).all(|j| l[(j, j)] * l[(j, j)] > 1e-12 * m[(j, j)]) {
+                return Ok(());
+            }
+        }
         let mut l = vec![0.0; n * n];
         for j in 0..n {
             let mut d = m[(j, j)];

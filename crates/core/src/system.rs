@@ -96,14 +96,18 @@ impl Blocks {
     /// Adds `weight·w wᵀ` where `w = [a; b]` over coordinates then inputs.
     pub(crate) fn add_square(&mut self, weight: f64, w: &[f64]) {
         let n = self.qq.nrows();
-        let m = self.uu.nrows();
-        for i in 0..n + m {
-            if w[i] == 0.0 {
-                continue;
-            }
-            for j in 0..n + m {
-                // w[i]·w[j] first: exactly symmetric (products commute, chains do not).
-                let v = weight * (w[i] * w[j]);
+        // Only the motions in w: an element's cost is its own size squared,
+        // not the model's.
+        let nonzero: Vec<(usize, f64)> = w
+            .iter()
+            .copied()
+            .enumerate()
+            .filter(|&(_, c)| c != 0.0)
+            .collect();
+        for &(i, wi) in &nonzero {
+            for &(j, wj) in &nonzero {
+                // wi·wj first: exactly symmetric (products commute, chains do not).
+                let v = weight * (wi * wj);
                 match (i < n, j < n) {
                     (true, true) => self.qq[(i, j)] += v,
                     (true, false) => self.qu[(i, j - n)] += v,

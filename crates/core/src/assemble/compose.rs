@@ -7,8 +7,6 @@
 //! ½ wᵀ𝕄 w becomes ½ w_cᵀ (Jᵀ𝕄J) w_c: the occupant loads the seat and the
 //! seat drives the occupant, with nothing approximated.
 
-use faer::Mat;
-
 use crate::model::{Attachment, Model, ModelError, ModelErrorKind, ParameterValues};
 use crate::nonlinear::NonlinearElement;
 use crate::system::{Coordinate, Input, OutputMap, System};
@@ -102,14 +100,15 @@ impl Model {
             .collect();
         for (k, (a, s)) in self.attachments.iter().zip(&subs).enumerate() {
             let (ns, ms) = (s.n(), s.m());
-            // J: the attached model's variables from the composite's.
-            let mut jmap = Mat::<f64>::zeros(ns + ms, width);
-            for i in 0..ns {
-                jmap[(i, coord_at[k] + i)] = 1.0;
-            }
+            // J, the attached model's variables from the composite's, by
+            // rows of its non-zero entries: a unit row for each coordinate
+            // and unmapped input, a host motion's form for a mapped one. So
+            // an attachment costs its own size, not the composite's.
+            let mut jmap: Vec<Vec<(usize, f64)>> =
+                (0..ns).map(|i| vec![(coord_at[k] + i, 1.0)]).collect();
             for j in 0..ms {
                 match input_at[k][j] {
-                    Some(c) => jmap[(ns + j, n + c)] = 1.0,
+                    Some(c) => jmap.push(vec![(n + c, 1.0)]),
                     None => {
                         let field = &a
                             .mapped
@@ -134,47 +133,57 @@ impl Model {
                             ));
                         }
                         // Variables are numbered as the composite's.
-                        for (v, c) in form.coeffs.iter().enumerate() {
-                            jmap[(ns + j, v)] = *c;
-                        }
+                        jmap.push(
+                            form.coeffs
+                                .iter()
+                                .copied()
+                                .enumerate()
+                                .filter(|&(_, c)| c != 0.0)
+                                .collect(),
+                        );
                     }
                 }
             }
             let mu = a.scale;
             for (b, sb) in blocks.iter_mut().zip([&s.mass, &s.damping, &s.stiffness]) {
-                let full = Mat::<f64>::from_fn(ns + ms, ns + ms, |i, j| {
-                    mu * match (i < ns, j < ns) {
-                        (true, true) => sb.qq[(i, j)],
-                        (true, false) => sb.qu[(i, j - ns)],
-                        (false, true) => sb.qu[(j, i - ns)],
-                        (false, false) => sb.uu[(i - ns, j - ns)],
-                    }
-                });
-                let add = jmap.transpose() * &full * &jmap;
-                for i in 0..width {
-                    for j in 0..width {
-                        let v = add[(i, j)];
-                        if v == 0.0 {
+                let entry = |i: usize, j: usize| match (i < ns, j < ns) {
+                    (true, true) => sb.qq[(i, j)],
+                    (true, false) => sb.qu[(i, j - ns)],
+                    (false, true) => sb.qu[(j, i - ns)],
+                    (false, false) => sb.uu[(i - ns, j - ns)],
+                };
+                // Jᵀ (μ𝕄) J, entry by entry of 𝕄.
+                for (r, row_r) in jmap.iter().enumerate() {
+                    for (c, row_c) in jmap.iter().enumerate() {
+                        let f = mu * entry(r, c);
+                        if f == 0.0 {
                             continue;
                         }
-                        match (i < n, j < n) {
-                            (true, true) => b.qq[(i, j)] += v,
-                            (true, false) => b.qu[(i, j - n)] += v,
-                            (false, false) => b.uu[(i - n, j - n)] += v,
-                            (false, true) => {}
+                        for &(i, ji) in row_r {
+                            for &(j, jj) in row_c {
+                                let v = f * ji * jj;
+                                match (i < n, j < n) {
+                                    (true, true) => b.qq[(i, j)] += v,
+                                    (true, false) => b.qu[(i, j - n)] += v,
+                                    (false, false) => b.uu[(i - n, j - n)] += v,
+                                    (false, true) => {}
+                                }
+                            }
                         }
                     }
                 }
             }
             // A gain row over the attached model's variables, mapped.
             let mapped = |q: &[f64], u: &[f64]| {
-                let g =
-                    Mat::<f64>::from_fn(1, ns + ms, |_, j| if j < ns { q[j] } else { u[j - ns] });
-                let gc = &g * &jmap;
-                (
-                    (0..n).map(|j| gc[(0, j)]).collect::<Vec<_>>(),
-                    (0..m).map(|j| gc[(0, n + j)]).collect::<Vec<_>>(),
-                )
+                let mut gc = vec![0.0; width];
+                for (r, row) in jmap.iter().enumerate() {
+                    let g = if r < ns { q[r] } else { u[r - ns] };
+                    for &(v, c) in row {
+                        gc[v] += g * c;
+                    }
+                }
+                let input_gains = gc.split_off(n);
+                (gc, input_gains)
             };
             for e in &s.nonlinear {
                 let (coordinate_gains, input_gains) = mapped(&e.coordinate_gains, &e.input_gains);

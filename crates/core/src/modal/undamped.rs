@@ -134,13 +134,16 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
     let scale = lambdas.iter().fold(0.0f64, |s, l| s.max(l.abs()));
     let norm_m = frobenius(m);
     let norm_k = frobenius(k);
+    // M X and K X as two matrix products (the residuals' and shares' one
+    // O(n³) step), not 2n matrix-vector products.
+    let mxs = m * &shapes;
+    let kxs = k * &shapes;
     let mut residual = 0.0f64;
     let mut modes = Vec::with_capacity(n);
     for (r, &lambda) in lambdas.iter().enumerate() {
-        let mut shape: Vec<f64> = (0..n).map(|i| shapes[(i, r)]).collect();
-        let mx = mat_vec(m, &shape);
-        let kx = mat_vec(k, &shape);
-        let shares: Vec<f64> = shape.iter().zip(&mx).map(|(a, b)| a * b).collect();
+        let mut shape: Vec<f64> = shapes.col(r).iter().copied().collect();
+        let (mx, kx) = (mxs.col(r), kxs.col(r));
+        let shares: Vec<f64> = shape.iter().zip(mx.iter()).map(|(a, b)| a * b).collect();
         let dominant = argmax(&shares);
         if shape[dominant] < 0.0 {
             shape.iter_mut().for_each(|v| *v = -*v);
@@ -148,7 +151,7 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
         let xnorm = shape.iter().map(|v| v * v).sum::<f64>().sqrt();
         let res = kx
             .iter()
-            .zip(&mx)
+            .zip(mx.iter())
             .map(|(a, b)| (a - lambda * b).powi(2))
             .sum::<f64>()
             .sqrt();
@@ -315,10 +318,15 @@ pub(crate) fn frobenius(a: &Mat<f64>) -> f64 {
     s.sqrt()
 }
 
+/// A x, column by column (faer's matrices are column-major).
 pub(crate) fn mat_vec(a: &Mat<f64>, x: &[f64]) -> Vec<f64> {
-    (0..a.nrows())
-        .map(|i| (0..a.ncols()).map(|j| a[(i, j)] * x[j]).sum())
-        .collect()
+    let mut y = vec![0.0; a.nrows()];
+    for (j, &xj) in x.iter().enumerate().take(a.ncols()) {
+        y.iter_mut()
+            .zip(a.col(j).iter())
+            .for_each(|(yi, aij)| *yi += aij * xj);
+    }
+    y
 }
 
 fn argmax(v: &[f64]) -> usize {
