@@ -99,15 +99,15 @@ impl Model {
             })
             .collect();
         for (k, (a, s)) in self.attachments.iter().zip(&subs).enumerate() {
-            let (ns, ms) = (s.n(), s.m());
+            let ns = s.n();
             // J, the attached model's variables from the composite's, by
             // rows of its non-zero entries: a unit row for each coordinate
             // and unmapped input, a host motion's form for a mapped one. So
             // an attachment costs its own size, not the composite's.
             let mut jmap: Vec<Vec<(usize, f64)>> =
                 (0..ns).map(|i| vec![(coord_at[k] + i, 1.0)]).collect();
-            for j in 0..ms {
-                match input_at[k][j] {
+            for (j, at) in input_at[k].iter().enumerate() {
+                match *at {
                     Some(c) => jmap.push(vec![(n + c, 1.0)]),
                     None => {
                         let field = &a

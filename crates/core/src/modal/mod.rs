@@ -2,6 +2,7 @@
 //! the state-space form).
 
 mod damped;
+mod products;
 mod report;
 pub(crate) mod state;
 mod undamped;

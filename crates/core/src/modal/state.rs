@@ -4,9 +4,9 @@
 //! d/dt [q; q̇] = A [q; q̇],   A = [0, I; −M⁻¹K, −M⁻¹C].
 //! ```
 //!
-//! The real matrix is converted to complex before the decomposition: faer's
-//! real `eigen()` can return wrong vectors for repeated complex pairs, and the
-//! complex solver does not split pairs at all.
+//! The real solver is tried first; where faer's real `eigen()` returns wrong
+//! vectors (repeated complex pairs, its residual shows it) the matrix is
+//! decomposed again as complex, a solver that does not split pairs at all.
 
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, c64};
@@ -61,37 +61,42 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
     if (0..size).any(|j| a.col(j).iter().any(|v| !v.is_finite())) {
         return Err(AnalysisError::NotFinite("damped modes"));
     }
-    let ac = Mat::from_fn(size, size, |i, j| c64::new(a[(i, j)], 0.0));
-    let evd = ac
-        .eigen()
-        .map_err(|_| AnalysisError::NoConvergence("the damped modes"))?;
-    let poles: Vec<c64> = (0..size).map(|i| evd.S()[i]).collect();
-    if poles
-        .iter()
-        .any(|p| !(p.re.is_finite() && p.im.is_finite()))
-    {
-        return Err(AnalysisError::NotFinite("damped modes"));
-    }
-    let vectors = evd.U().to_owned();
     let norm_a = super::undamped::frobenius(&a);
-    let mut residual = 0.0f64;
-    for (k, &lambda) in poles.iter().enumerate() {
-        let mut res = 0.0;
-        let mut vnorm = 0.0;
-        for i in 0..size {
-            let mut s = -lambda * vectors[(i, k)];
-            for j in 0..size {
-                s += vectors[(j, k)] * a[(i, j)];
-            }
-            res += s.norm_sqr();
-            vnorm += vectors[(i, k)].norm_sqr();
+    // The real solver (a real Schur form) costs half the complex one, but
+    // faer's vectors from it can be wrong where poles repeat (many identical
+    // occupants): its residual says so, and then the complex solver decides.
+    // Identical parts (occupants, wheels) repeat their undamped frequencies
+    // and so their poles: such a model goes to the complex solver at once.
+    let real = if repeated_frequencies(sys) {
+        Err(AnalysisError::NoConvergence("the damped modes"))
+    } else {
+        a.eigen()
+            .map_err(|_| AnalysisError::NoConvergence("the damped modes"))
+    };
+    let real = real
+        .map_err(|_| AnalysisError::NoConvergence("the damped modes"))
+        .and_then(|evd| {
+            let poles: Vec<c64> = (0..size).map(|i| evd.S()[i]).collect();
+            finite(&poles)?;
+            let vectors = evd.U().to_owned();
+            let residual = residual(&a, norm_a, &poles, &vectors);
+            Ok((poles, vectors, residual))
+        });
+    let (poles, vectors, residual) = match real {
+        Ok(found) if found.2 <= RESIDUAL => found,
+        _ => {
+            let ac = Mat::from_fn(size, size, |i, j| c64::new(a[(i, j)], 0.0));
+            let evd = ac
+                .eigen()
+                .map_err(|_| AnalysisError::NoConvergence("the damped modes"))?;
+            let poles: Vec<c64> = (0..size).map(|i| evd.S()[i]).collect();
+            finite(&poles)?;
+            let vectors = evd.U().to_owned();
+            let residual = residual(&a, norm_a, &poles, &vectors);
+            (poles, vectors, residual)
         }
-        let denom = (norm_a + lambda.norm()) * vnorm.sqrt();
-        if denom > 0.0 {
-            residual = residual.max(res.sqrt() / denom);
-        }
-    }
-    if residual > 1e-8 {
+    };
+    if residual > RESIDUAL {
         return Err(AnalysisError::Inaccurate {
             what: "damped modes",
             residual,
@@ -103,6 +108,65 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
         vectors,
         residual,
     })
+}
+
+/// Whether two undamped frequencies coincide (to 10⁻⁶ of the largest ω²),
+/// rigid-body modes included.
+fn repeated_frequencies(sys: &System) -> bool {
+    let Ok(modes) = super::undamped::undamped_modes(sys) else {
+        return false;
+    };
+    let scale = modes
+        .modes
+        .iter()
+        .map(|m| m.omega_squared.abs())
+        .fold(0.0, f64::max);
+    modes
+        .modes
+        .windows(2)
+        .any(|w| (w[1].omega_squared - w[0].omega_squared).abs() <= 1e-6 * scale)
+}
+
+/// The largest relative residual a decomposition may have.
+const RESIDUAL: f64 = 1e-8;
+
+fn finite(poles: &[c64]) -> Result<(), AnalysisError> {
+    if poles
+        .iter()
+        .any(|p| !(p.re.is_finite() && p.im.is_finite()))
+    {
+        return Err(AnalysisError::NotFinite("damped modes"));
+    }
+    Ok(())
+}
+
+/// max over poles of ‖A v − λ v‖ / ((‖A‖ + |λ|)‖v‖), A V as two real
+/// products (A is real; its identity block and a sparse M⁻¹K go by entries).
+fn residual(a: &Mat<f64>, norm_a: f64, poles: &[c64], vectors: &Mat<c64>) -> f64 {
+    let size = a.nrows();
+    let re = Mat::from_fn(size, size, |i, j| vectors[(i, j)].re);
+    let im = Mat::from_fn(size, size, |i, j| vectors[(i, j)].im);
+    let (are, aim) = (
+        super::products::times(a, &re),
+        super::products::times(a, &im),
+    );
+    let mut worst = 0.0f64;
+    for (k, &lambda) in poles.iter().enumerate() {
+        let (mut res, mut vnorm) = (0.0, 0.0);
+        for i in 0..size {
+            let v = vectors[(i, k)];
+            res += (c64::new(are[(i, k)], aim[(i, k)]) - lambda * v).norm_sqr();
+            vnorm += v.norm_sqr();
+        }
+        let denom = (norm_a + lambda.norm()) * f64::sqrt(vnorm);
+        if denom > 0.0 {
+            worst = worst.max(res.sqrt() / denom);
+        }
+        if res.is_nan() {
+            return f64::INFINITY;
+        }
+    }
+    worst
 }
 
 impl StateEigen {
@@ -126,14 +190,12 @@ impl StateEigen {
             return None;
         }
         // V V⁻¹ = I to working accuracy, else refuse.
+        let product = &self.vectors * &inv;
         let mut err = 0.0f64;
-        for i in 0..size {
-            for j in 0..size {
-                let mut s = c64::new(if i == j { -1.0 } else { 0.0 }, 0.0);
-                for k in 0..size {
-                    s += self.vectors[(i, k)] * inv[(k, j)];
-                }
-                err = err.max(s.norm());
+        for j in 0..size {
+            for (i, s) in product.col(j).iter().enumerate() {
+                let one = c64::new(if i == j { 1.0 } else { 0.0 }, 0.0);
+                err = err.max((s - one).norm());
             }
         }
         (err < 1e-9).then_some(inv)

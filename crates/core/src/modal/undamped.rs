@@ -113,17 +113,41 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
     let k = &sys.stiffness.qq;
     let llt = mass_factor(sys)?;
     let l = llt.L();
-    // A = L⁻¹ K L⁻ᵀ: solve L X = K, then L Aᵀ = Xᵀ.
-    let mut x = k.clone();
-    solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
-    let mut a = x.transpose().to_owned();
-    solve_lower_triangular_in_place(l, a.as_mut(), Par::Seq);
-    let a = Mat::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    // A diagonal M (point masses, a chain) makes L⁻¹ K L⁻ᵀ a scaling.
+    let diagonal = super::products::diagonal(m);
+    let a = match &diagonal {
+        Some(d) => {
+            let s: Vec<f64> = d.iter().map(|v| v.sqrt().recip()).collect();
+            // s_i·s_j first: exactly symmetric.
+            Mat::from_fn(n, n, |i, j| k[(i, j)] * (s[i] * s[j]))
+        }
+        None => {
+            // A = L⁻¹ K L⁻ᵀ: solve L X = K, then L Aᵀ = Xᵀ.
+            let mut x = k.clone();
+            solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
+            let mut a = x.transpose().to_owned();
+            solve_lower_triangular_in_place(l, a.as_mut(), Par::Seq);
+            Mat::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]))
+        }
+    };
     let evd = a
         .self_adjoint_eigen(Side::Lower)
         .map_err(|_| AnalysisError::NoConvergence("the undamped modes"))?;
+    drop(a);
     let mut shapes = evd.U().to_owned();
-    solve_upper_triangular_in_place(l.transpose(), shapes.as_mut(), Par::Seq);
+    match &diagonal {
+        Some(d) => {
+            let s: Vec<f64> = d.iter().map(|v| v.sqrt().recip()).collect();
+            for j in 0..n {
+                shapes
+                    .col_mut(j)
+                    .iter_mut()
+                    .zip(&s)
+                    .for_each(|(x, s)| *x *= s);
+            }
+        }
+        None => solve_upper_triangular_in_place(l.transpose(), shapes.as_mut(), Par::Seq),
+    }
     let lambdas: Vec<f64> = (0..n).map(|i| evd.S()[i]).collect();
     if lambdas.iter().any(|l| !l.is_finite())
         || (0..n).any(|j| shapes.col(j).iter().any(|v| !v.is_finite()))
@@ -136,8 +160,8 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
     let norm_k = frobenius(k);
     // M X and K X as two matrix products (the residuals' and shares' one
     // O(n³) step), not 2n matrix-vector products.
-    let mxs = m * &shapes;
-    let kxs = k * &shapes;
+    let mxs = super::products::times(m, &shapes);
+    let kxs = super::products::times(k, &shapes);
     let mut residual = 0.0f64;
     let mut modes = Vec::with_capacity(n);
     for (r, &lambda) in lambdas.iter().enumerate() {
