@@ -45,12 +45,21 @@ pub fn models() -> Result<()> {
     emit(None, &format!("{}\n{}", t.render(), r.render()))
 }
 
+/// The largest model whose damped poles `check` computes (0.1 s here).
+const CHECK_POLES_UP_TO: usize = 200;
+
 pub fn check(spec: &str) -> Result<()> {
     let (model, full) = load(spec)?;
     // The modes of a model with nonlinear elements are its linear part's.
     let sys = full.linear_part();
     let modes = super::undamped(spec, &sys)?;
-    let damped = super::damped(spec, &sys)?;
+    // The poles cost a 2n non-symmetric eigen-problem (seconds at n = 1000);
+    // a large model's check says what definiteness proves of them instead.
+    let damped = if sys.n() <= CHECK_POLES_UP_TO {
+        Some(super::damped(spec, &sys)?)
+    } else {
+        None
+    };
     let mut counts = vec![
         (sys.n(), "coordinate"),
         (sys.m(), "input"),
@@ -123,20 +132,34 @@ pub fn check(spec: &str) -> Result<()> {
             count(ModeKind::Unstable)
         ));
     }
-    let under = damped
-        .modes
-        .iter()
-        .filter(|m| matches!(m, DampedMode::Underdamped { .. }))
-        .count();
-    let over = damped
-        .modes
-        .iter()
-        .filter(|m| matches!(m, DampedMode::Overdamped { .. }))
-        .count();
-    out.push_str(&format!(
-        "  {} undamped modes; damped: {under} underdamped pair(s), {over} real pole(s)\n",
-        modes.modes.len()
-    ));
+    match damped {
+        Some(damped) => {
+            let count = |f: fn(&DampedMode) -> bool| damped.modes.iter().filter(|m| f(m)).count();
+            let under = count(|m| matches!(m, DampedMode::Underdamped { .. }));
+            let over = count(|m| matches!(m, DampedMode::Overdamped { .. }));
+            out.push_str(&format!(
+                "  {} undamped modes; damped: {under} underdamped pair(s), {over} real pole(s)\n",
+                modes.modes.len()
+            ));
+        }
+        None => {
+            let p = super::in_model(spec, bodyvib_core::modal::passivity(&sys, &modes))?;
+            let verdict = if p.stable {
+                "M > 0, C ≥ 0 and K ≥ 0, so no pole has a positive real part".to_string()
+            } else if p.unstable_stiffness {
+                "K is not positive semi-definite (see the unstable modes)".to_string()
+            } else {
+                format!(
+                    "C is not positive semi-definite (its least eigenvalue is {} of its largest), so a pole may grow",
+                    num(p.damping_min_ratio.unwrap_or(f64::NAN), 3)
+                )
+            };
+            out.push_str(&format!(
+                "  {} undamped modes; damped: poles not computed above {CHECK_POLES_UP_TO} coordinates (`bodyvib modes` computes them); {verdict}\n",
+                modes.modes.len()
+            ));
+        }
+    }
     emit(None, &out)
 }
 

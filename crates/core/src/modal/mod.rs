@@ -2,12 +2,14 @@
 //! the state-space form).
 
 mod damped;
+mod passive;
 mod products;
 mod report;
 pub(crate) mod state;
 mod undamped;
 
 pub use damped::{DampedMode, DampedModes, damped_modes};
+pub use passive::{Passivity, passivity};
 pub use report::{ModalReport, NamedMode};
 pub use state::{StateEigen, state_eigen, state_matrix};
 pub use undamped::{Mode, ModeKind, Modes, undamped_modes};

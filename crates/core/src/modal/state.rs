@@ -67,7 +67,11 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
     // occupants): its residual says so, and then the complex solver decides.
     // Identical parts (occupants, wheels) repeat their undamped frequencies
     // and so their poles: such a model goes to the complex solver at once.
-    let real = if repeated_frequencies(sys) {
+    // So does a small one, where the complex solver costs little and its
+    // vectors are a little better: the phase of `seated-upright`'s
+    // head_pitch transmissibility at 12 Hz (a small response) agrees with
+    // the direct solve to 4·10⁻¹¹ through them, 2·10⁻⁹ through the real ones.
+    let real = if size < REAL_SCHUR_FROM || repeated_frequencies(sys) {
         Err(AnalysisError::NoConvergence("the damped modes"))
     } else {
         a.eigen()
@@ -126,6 +130,10 @@ fn repeated_frequencies(sys: &System) -> bool {
         .windows(2)
         .any(|w| (w[1].omega_squared - w[0].omega_squared).abs() <= 1e-6 * scale)
 }
+
+/// The state size from which the real Schur form is tried first (about a
+/// millisecond of the complex solver below it).
+const REAL_SCHUR_FROM: usize = 64;
 
 /// The largest relative residual a decomposition may have.
 const RESIDUAL: f64 = 1e-8;

@@ -416,12 +416,21 @@ impl Builder<'_> {
         let mut taken: HashMap<String, String> = host_names.clone();
         let mut inputs_taken = host_inputs.clone();
         let mut outputs_taken = host_outputs.clone();
+        // A model attached many times (a hundred occupants) is read once.
+        let mut loaded: HashMap<String, Model> = HashMap::new();
         for (i, e) in entries.iter().enumerate() {
             let e = e.get_ref();
             let label = format!("attach[{}] `{}`", i + 1, e.prefix.get_ref());
             let prefix = self.define(&mut HashMap::new(), &e.prefix, &label)?;
             let spec = e.model.get_ref();
-            let sub = self.load_attached(spec, e.model.span().start, &label, chain)?;
+            let sub = match loaded.get(spec) {
+                Some(model) => model.clone(),
+                None => {
+                    let model = self.load_attached(spec, e.model.span().start, &label, chain)?;
+                    loaded.insert(spec.clone(), model.clone());
+                    model
+                }
+            };
             count += sub.all_coordinates.len();
             if count > super::attach::MAX_COORDINATES {
                 return Err(self.at(
