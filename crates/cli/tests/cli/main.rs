@@ -16,6 +16,7 @@ mod figures;
 mod fit;
 mod golden;
 mod happy;
+mod large;
 mod legible;
 mod nonlinear;
 mod outputs;
