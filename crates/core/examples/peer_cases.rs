@@ -4,6 +4,7 @@
 //!
 //! ```text
 //! peer_cases modes FILE REPEAT            parse + assemble + undamped modes
+//! peer_cases damped FILE REPEAT           parse + assemble + damped modes (the poles' magnitudes)
 //! peer_cases frf MODEL POINTS REPEAT      apparent mass and every output at POINTS log-spaced 0.3–20 Hz
 //! peer_cases simulate MODEL INPUT FS OUTPUT REPEAT   time response to a raw f64 little-endian record
 //! peer_cases sweep-setup MODEL SAMPLES SEED FACTORS  write each variant's factors (raw f64) and
@@ -19,7 +20,7 @@
 use std::time::Instant;
 
 use bodyvib_core::frf::{Excitation, Spacing, frequency_response, grid};
-use bodyvib_core::modal::undamped_modes;
+use bodyvib_core::modal::{DampedMode, damped_modes, undamped_modes};
 use bodyvib_core::sim::{ChannelChoice, Simulator};
 use bodyvib_core::{Model, presets};
 
@@ -69,6 +70,20 @@ fn main() {
                 f = modes.modes.iter().map(|m| m.omega_squared).collect();
             }
             check = format!("{{\"omega_squared\":{}}}", json_list(&f));
+        }
+        "damped" => {
+            let path = arg(&args, 2);
+            let repeat: usize = num(arg(&args, 3));
+            let mut poles = Vec::new();
+            for _ in 0..repeat {
+                let t = Instant::now();
+                let model = presets::load(path).unwrap_or_else(|e| fail(&e.to_string()));
+                let sys = model.assemble().unwrap_or_else(|e| fail(&e.to_string()));
+                let modes = damped_modes(&sys).unwrap_or_else(|e| fail(&e.to_string()));
+                times.push(t.elapsed().as_secs_f64());
+                poles = modes.modes.iter().map(DampedMode::magnitude).collect();
+            }
+            check = format!("{{\"magnitudes\":{}}}", json_list(&poles));
         }
         "frf" => {
             let model = presets::load(arg(&args, 2)).unwrap_or_else(|e| fail(&e.to_string()));

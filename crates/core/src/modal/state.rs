@@ -114,8 +114,9 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
     })
 }
 
-/// Whether two undamped frequencies coincide (to 10⁻⁶ of the largest ω²),
-/// rigid-body modes included.
+/// Whether two undamped frequencies coincide (to 10⁻¹⁰ of the largest ω²:
+/// identical parts repeat theirs to rounding, while the top modes of a long
+/// chain lie closer than 10⁻⁶), rigid-body modes included.
 fn repeated_frequencies(sys: &System) -> bool {
     let Ok(modes) = super::undamped::undamped_modes(sys) else {
         return false;
@@ -128,7 +129,7 @@ fn repeated_frequencies(sys: &System) -> bool {
     modes
         .modes
         .windows(2)
-        .any(|w| (w[1].omega_squared - w[0].omega_squared).abs() <= 1e-6 * scale)
+        .any(|w| (w[1].omega_squared - w[0].omega_squared).abs() <= 1e-10 * scale)
 }
 
 /// The state size from which the real Schur form is tried first (about a
