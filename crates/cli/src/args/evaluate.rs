@@ -62,7 +62,8 @@ pub struct EvaluateArgs {
     /// Each file is a record of its own, not a task of one day: evaluated
     /// in parallel on every core (--threads), one result a file in the
     /// order given, as it is done; a file that fails is reported as such
-    /// and the others go on (the exit status is then 1).
+    /// and the others go on (the exit status is then 1). A directory stands
+    /// for the .wav and .csv records in it, by name.
     #[arg(long)]
     pub per_file: bool,
     /// Threads of --per-file (default: every core).

@@ -1735,3 +1735,47 @@ fn per_file_errors() {
     evaluate(&["-", "--per-file"]).error_with(&["-: --per-file reads files, not standard input"]);
     evaluate(&[&p, "--threads", "2"]).error_with(&["--per-file"]);
 }
+
+/// A directory stands for its records, by name; other files and folders in
+/// it are left alone, and one without records is refused.
+#[test]
+fn per_file_of_a_directory_is_its_records_by_name() {
+    let dir = Dir::new();
+    let logs = dir.path().join("logs");
+    std::fs::create_dir_all(logs.join("old")).unwrap();
+    let mut given = Vec::new();
+    for (k, hz) in [(2, 4.0), (0, 8.0), (1, 12.5)] {
+        let z = sine(FS, 10.0, 1.0, hz);
+        given.push(s(&csv_with_time(
+            &dir,
+            &format!("logs/r{k}.csv"),
+            FS,
+            &[("z", &z)],
+        )));
+    }
+    std::fs::write(logs.join("README.txt"), "not a record").unwrap();
+    std::fs::write(logs.join("old/r9.csv"), "t,z\n0,1\n").unwrap();
+    given.sort();
+    let listed = evaluate(&[&s(&logs), "--per-file", "--format", "jsonl"])
+        .ok()
+        .to_string();
+    let mut args: Vec<&str> = given.iter().map(String::as_str).collect();
+    args.extend(["--per-file", "--format", "jsonl"]);
+    let explicit = evaluate(&args).ok().to_string();
+    assert_eq!(listed.lines().count(), 3, "{listed}");
+    let files: Vec<String> = listed
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<Value>(l).unwrap()["file"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    assert_eq!(files, given);
+    assert_eq!(listed, explicit);
+    let empty = dir.path().join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    evaluate(&[&s(&empty), "--per-file"])
+        .error_with(&["empty: a directory with no records (.wav, .csv) in it"]);
+}

@@ -2,6 +2,7 @@
 //! flags, evaluate each record (`bodyvib_exposure::evaluate`), assess the
 //! day (`bodyvib_exposure::assess`), render (`render`).
 
+mod listing;
 mod per_file;
 mod render;
 mod shock;

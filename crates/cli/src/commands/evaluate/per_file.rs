@@ -2,7 +2,8 @@
 //! evaluated in parallel a window of files at a time and written in the
 //! order given as each window is done, so memory holds one window's
 //! results whatever the number of files. A file that fails gives its error
-//! in its place and the others go on; the exit status is then 1.
+//! in its place and the others go on; the exit status is then 1. A
+//! directory stands for the records in it (`listing`).
 
 use anyhow::{Result, anyhow, bail};
 use bodyvib_exposure::assess::{Report, assess};
@@ -43,17 +44,18 @@ pub(super) fn run(args: &EvaluateArgs) -> Result<()> {
             p.display()
         );
     }
+    let files = super::listing::records(&args.files)?;
     let pool = crate::commands::thread_pool(args.threads)?;
     let durations = args
         .duration
         .iter()
         .map(|d| parse_duration(d).map_err(|e| anyhow!("--duration: {e}")))
         .collect::<Result<Vec<f64>>>()?;
-    if !(durations.is_empty() || durations.len() == 1 || durations.len() == args.files.len()) {
+    if !(durations.is_empty() || durations.len() == 1 || durations.len() == files.len()) {
         bail!(
             "--duration: {} durations for {} files; give one for all, or one per file",
             durations.len(),
-            args.files.len()
+            files.len()
         );
     }
     if !(args.tau.is_finite() && args.tau > 0.0) {
@@ -83,7 +85,7 @@ pub(super) fn run(args: &EvaluateArgs) -> Result<()> {
     let window = WINDOW_PER_THREAD * pool.current_num_threads();
     let mut out = Rows::open(args.out.output.as_deref())?;
     let mut progress = Progress::new("evaluate --per-file");
-    let total = args.files.len();
+    let total = files.len();
     let mut failed = 0usize;
     // --format json is one array of the files' results, written as they come.
     let array = args.format == EvaluateFormat::Json;
@@ -91,7 +93,7 @@ pub(super) fn run(args: &EvaluateArgs) -> Result<()> {
         out.write("[\n")?;
     }
     let mut written = 0usize;
-    for (w, paths) in args.files.chunks(window).enumerate() {
+    for (w, paths) in files.chunks(window).enumerate() {
         let first = w * window;
         let results: Vec<(String, Result<Report>)> = pool.install(|| {
             paths
