@@ -67,6 +67,47 @@ fn the_composite_equals_the_flat_model() {
     assert_eq!(head.unit, "m");
 }
 
+/// A seat that moves the occupant by a mix of host coordinate and input
+/// (`seat = "0.5*zs + 0.5*zf"`, a lever): the attachment's sparse rows of J
+/// with coefficients other than one give the flat model's matrices, with q0
+/// replaced by the same mix; and the input-input blocks stay symmetric.
+#[test]
+fn a_mixed_seat_motion_equals_the_flat_model() {
+    let occupant = presets::preset("seated7").unwrap().text;
+    let mut text = occupant
+        .replace("q0", "(0.5*zs + 0.5*zf)")
+        .replace(
+            "inputs = [ { name = \"seat\", symbol = \"(0.5*zs + 0.5*zf)\", unit = \"m\", description = \"vertical seat displacement\" } ]",
+            "inputs = [ { name = \"floor\", symbol = \"zf\", unit = \"m\" } ]",
+        )
+        .replace("coordinates = [\n", "coordinates = [\n  { name = \"zs\" },\n")
+        .replace("inertias = [\n", "inertias = [\n  { value = \"ms\", motion = \"zs\" },\n")
+        .replace("elements = [\n", "elements = [\n  { stiffness = \"kc\", damping = \"cc\", stretch = \"zs - zf\" },\n");
+    text.push_str("ms = 4.0\nkc = 60000.0\ncc = 900.0\n");
+    let flat = Model::from_toml(&text, "flat").unwrap().assemble().unwrap();
+    let host = "format = \"bodyvib-model/1\"\ncoordinates = [{ name = \"zs\" }]\n\
+        inputs = [{ name = \"floor\", symbol = \"zf\" }]\n\
+        inertias = [{ value = 4.0, motion = \"zs\" }]\n\
+        elements = [{ stiffness = 60000.0, damping = 900.0, stretch = \"zs - zf\" }]\n\
+        [[attach]]\nmodel = \"seated7\"\nprefix = \"o\"\ninputs = { seat = \"0.5*zs + 0.5*zf\" }\n";
+    let composite = Model::from_toml(host, "lever").unwrap().assemble().unwrap();
+    for (a, b) in [
+        (&composite.mass, &flat.mass),
+        (&composite.damping, &flat.damping),
+        (&composite.stiffness, &flat.stiffness),
+    ] {
+        let near = |x: f64, y: f64| (x - y).abs() <= 1e-12 * y.abs().max(1.0);
+        for i in 0..8 {
+            for j in 0..8 {
+                assert!(near(a.qq[(i, j)], b.qq[(i, j)]), "({i},{j})");
+                assert_eq!(a.qq[(i, j)], a.qq[(j, i)]);
+            }
+            assert!(near(a.qu[(i, 0)], b.qu[(i, 0)]), "qu {i}");
+        }
+        assert!(near(a.uu[(0, 0)], b.uu[(0, 0)]));
+    }
+}
+
 #[test]
 fn the_quarter_car_carries_every_mass() {
     let sys = presets::load("ride-quarter-car")

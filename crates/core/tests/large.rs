@@ -3,7 +3,7 @@
 //! and against the general path on the same physics.
 
 use bodyvib_core::Model;
-use bodyvib_core::modal::{DampedMode, damped_modes, undamped_modes};
+use bodyvib_core::modal::{DampedMode, Solver, damped_modes, state_eigen, undamped_modes};
 
 /// A chain of `n` distinct masses on springs, written in absolute
 /// coordinates (a diagonal M) or in relative ones (y_i = x_i − x_{i−1}, a
@@ -65,6 +65,7 @@ fn rayleigh_chain_poles_follow_from_the_undamped_frequencies() {
         .unwrap()
         .assemble()
         .unwrap();
+    assert_eq!(state_eigen(&sys).unwrap().solver, Solver::RealSchur);
     let undamped = undamped_modes(&sys).unwrap();
     let damped = damped_modes(&sys).unwrap();
     assert!(damped.residual < 1e-10, "{}", damped.residual);
@@ -154,5 +155,45 @@ fn absolute_and_relative_coordinates_give_the_same_modes() {
     for m in [a.static_mass[0], r.static_mass[0]] {
         let m = m.unwrap();
         assert!((m - total).abs() <= 1e-9 * total, "{m} {total}");
+    }
+}
+
+/// Forty identical oscillators on one base repeat one pole forty times: the
+/// complex solver, and every pole the single oscillator's closed form.
+#[test]
+fn identical_parts_go_to_the_complex_solver() {
+    let (m, k, c) = (2.0f64, 800.0f64, 4.0f64);
+    let mut t = String::from("format = \"bodyvib-model/1\"\ncoordinates = [\n");
+    for i in 0..40 {
+        t += &format!("  {{ name = \"z{i}\" }},\n");
+    }
+    t += "]\ninputs = [{ name = \"base\", symbol = \"u\" }]\ninertias = [\n";
+    for i in 0..40 {
+        t += &format!("  {{ value = {m}, motion = \"z{i}\" }},\n");
+    }
+    t += "]\nelements = [\n";
+    for i in 0..40 {
+        t += &format!("  {{ stiffness = {k}, damping = {c}, stretch = \"z{i} - u\" }},\n");
+    }
+    let sys = Model::from_toml(&(t + "]\n"), "forty")
+        .unwrap()
+        .assemble()
+        .unwrap();
+    assert_eq!(state_eigen(&sys).unwrap().solver, Solver::Complex);
+    let damped = damped_modes(&sys).unwrap();
+    let (wn, zeta) = ((k / m).sqrt(), c / (2.0 * (k * m).sqrt()));
+    assert_eq!(damped.modes.len(), 40);
+    for mode in &damped.modes {
+        match mode {
+            DampedMode::Underdamped {
+                omega_rad_s,
+                damping_ratio,
+                ..
+            } => {
+                assert!((omega_rad_s - wn).abs() <= 1e-9 * wn, "{omega_rad_s}");
+                assert!((damping_ratio - zeta).abs() <= 1e-9, "{damping_ratio}");
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }

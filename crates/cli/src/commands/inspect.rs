@@ -45,7 +45,8 @@ pub fn models() -> Result<()> {
     emit(None, &format!("{}\n{}", t.render(), r.render()))
 }
 
-/// The largest model whose damped poles `check` computes (0.1 s here).
+/// The largest model whose damped poles `check` computes (a 400-state
+/// decomposition, 0.12–0.16 s in BENCHMARKS.md's "Large models").
 const CHECK_POLES_UP_TO: usize = 200;
 
 pub fn check(spec: &str) -> Result<()> {
@@ -145,7 +146,8 @@ pub fn check(spec: &str) -> Result<()> {
         None => {
             let p = super::in_model(spec, bodyvib_core::modal::passivity(&sys, &modes))?;
             let verdict = if p.stable {
-                "M > 0, C ≥ 0 and K ≥ 0, so no pole has a positive real part".to_string()
+                "M > 0, C ≥ 0 and K ≥ 0 (to rounding), so no pole has a positive real part"
+                    .to_string()
             } else if p.unstable_stiffness {
                 "K is not positive semi-definite (see the unstable modes)".to_string()
             } else {

@@ -40,7 +40,7 @@ fn check_of_a_large_model_proves_stability_instead_of_listing_poles() {
         "ok: 205 coordinates",
         "205 undamped modes",
         "poles not computed above 200 coordinates (`bodyvib modes` computes them)",
-        "M > 0, C ≥ 0 and K ≥ 0, so no pole has a positive real part",
+        "M > 0, C ≥ 0 and K ≥ 0 (to rounding), so no pole has a positive real part",
     ] {
         assert!(out.contains(words), "no {words:?} in\n{out}");
     }
@@ -74,7 +74,7 @@ fn a_model_attached_a_hundred_times() {
     let path = dir.write("hundred.toml", &t);
     let out = bodyvib(&["check", path.to_str().unwrap()]).ok().to_string();
     assert!(out.contains("ok: 701 coordinates"), "{out}");
-    // seated7 carries 69.1 kg (the masses of its Table 1); the pan 4 kg.
+    // seated7 carries 68.6 kg (the masses of its Table 1); the pan 4 kg.
     let carried = 4.0 + 100.0 * (8.92 + 10.97 + 22.64 + 17.56 + 8.51);
     let line = out
         .lines()

@@ -161,7 +161,8 @@ impl Model {
                         }
                         for &(i, ji) in row_r {
                             for &(j, jj) in row_c {
-                                let v = f * ji * jj;
+                                // ji·jj first: (i, j) and (j, i) alike.
+                                let v = f * (ji * jj);
                                 match (i < n, j < n) {
                                     (true, true) => b.qq[(i, j)] += v,
                                     (true, false) => b.qu[(i, j - n)] += v,
@@ -206,11 +207,13 @@ impl Model {
         }
         // Exactly symmetric again after the products.
         for b in &mut blocks {
-            for i in 0..n {
-                for j in 0..i {
-                    let v = 0.5 * (b.qq[(i, j)] + b.qq[(j, i)]);
-                    b.qq[(i, j)] = v;
-                    b.qq[(j, i)] = v;
+            for x in [&mut b.qq, &mut b.uu] {
+                for i in 0..x.nrows() {
+                    for j in 0..i {
+                        let v = 0.5 * (x[(i, j)] + x[(j, i)]);
+                        x[(i, j)] = v;
+                        x[(j, i)] = v;
+                    }
                 }
             }
         }

@@ -11,6 +11,6 @@ mod undamped;
 pub use damped::{DampedMode, DampedModes, damped_modes};
 pub use passive::{Passivity, passivity};
 pub use report::{ModalReport, NamedMode};
-pub use state::{StateEigen, state_eigen, state_matrix};
+pub use state::{Solver, StateEigen, state_eigen, state_matrix};
 pub use undamped::{Mode, ModeKind, Modes, undamped_modes};
 pub(crate) use undamped::{classify, frobenius, mass_factor};

@@ -77,9 +77,10 @@ pub fn passivity(sys: &System, modes: &Modes) -> Result<Passivity, AnalysisError
 const SEMIDEFINITE: f64 = 1e-12;
 
 /// C + δI has a Cholesky factor, δ = 10⁻¹⁰ of C's largest diagonal entry:
-/// then λ_min(C) > −δ, the factor's own rounding (n·ε‖C‖) being far below
-/// δ. One blocked factor, where the eigenvalues would cost a
-/// tridiagonalisation.
+/// then λ_min(C) > −δ to within the factor's own rounding (of order n·ε‖C‖:
+/// below δ for any C of this size whose entries are not far beyond its
+/// diagonal). So C is semi-definite to rounding. One blocked factor, where
+/// the eigenvalues would cost a tridiagonalisation.
 fn shifted_factor(c: &faer::Mat<f64>) -> bool {
     let n = c.nrows();
     let top = (0..n).map(|i| c[(i, i)]).fold(0.0f64, f64::max);

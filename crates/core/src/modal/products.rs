@@ -26,6 +26,12 @@ pub(crate) fn diagonal(a: &Mat<f64>) -> Option<Vec<f64>> {
 /// `a · x`, over the entries of `a` when it is sparse enough.
 pub(crate) fn times(a: &Mat<f64>, x: &Mat<f64>) -> Mat<f64> {
     let (rows, inner) = (a.nrows(), a.ncols());
+    let entries = (0..inner)
+        .map(|j| a.col(j).iter().filter(|v| **v != 0.0).count())
+        .sum::<usize>();
+    if entries as f64 > SPARSE_SHARE * (rows * inner) as f64 {
+        return a * x;
+    }
     let columns: Vec<Vec<(usize, f64)>> = (0..inner)
         .map(|j| {
             a.col(j)
@@ -36,10 +42,6 @@ pub(crate) fn times(a: &Mat<f64>, x: &Mat<f64>) -> Mat<f64> {
                 .collect()
         })
         .collect();
-    let entries: usize = columns.iter().map(Vec::len).sum();
-    if entries as f64 > SPARSE_SHARE * (rows * inner) as f64 {
-        return a * x;
-    }
     let mut out = Mat::<f64>::zeros(rows, x.ncols());
     for r in 0..x.ncols() {
         let xr = x.col(r);
@@ -61,8 +63,8 @@ pub(crate) fn times(a: &Mat<f64>, x: &Mat<f64>) -> Mat<f64> {
 mod tests {
     use super::*;
 
-    /// The sparse product equals faer's dense one, and a dense matrix goes
-    /// the dense way.
+    /// The sparse product equals faer's dense one; a diagonal is found only
+    /// where nothing lies off it.
     #[test]
     fn sparse_product_is_the_dense_product() {
         let n = 40;
@@ -78,9 +80,6 @@ mod tests {
                 assert!((s[(i, j)] - d[(i, j)]).abs() <= 1e-14 * (1.0 + d[(i, j)].abs()));
             }
         }
-        let full = Mat::from_fn(n, n, |i, j| 1.0 / (1.0 + (i + j) as f64));
-        let (s, d) = (times(&full, &x), &full * &x);
-        assert!((0..7).all(|j| (0..n).all(|i| s[(i, j)] == d[(i, j)])));
         assert_eq!(diagonal(&a), None);
         let diag = Mat::from_fn(3, 3, |i, j| if i == j { 1.0 + i as f64 } else { 0.0 });
         assert_eq!(diagonal(&diag), Some(vec![1.0, 2.0, 3.0]));

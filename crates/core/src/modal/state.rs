@@ -4,9 +4,11 @@
 //! d/dt [q; q̇] = A [q; q̇],   A = [0, I; −M⁻¹K, −M⁻¹C].
 //! ```
 //!
-//! The real solver is tried first; where faer's real `eigen()` returns wrong
-//! vectors (repeated complex pairs, its residual shows it) the matrix is
-//! decomposed again as complex, a solver that does not split pairs at all.
+//! The real Schur form is used for models of 64 states or more whose
+//! undamped frequencies do not repeat; faer's real `eigen()` can return
+//! wrong vectors for repeated complex pairs, so the others — and any real
+//! decomposition whose residual fails — go to the complex solver, which does
+//! not split pairs at all ([`Solver`]).
 
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, c64};
@@ -26,6 +28,19 @@ pub struct StateEigen {
     pub vectors: Mat<c64>,
     /// Largest relative residual ‖A v − λ v‖ / ((‖A‖ + |λ|)‖v‖).
     pub residual: f64,
+    /// Which decomposition gave the poles and vectors.
+    pub solver: Solver,
+}
+
+/// The eigen-solver a [`StateEigen`] came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solver {
+    /// The real Schur form (models of 64 states or more whose undamped
+    /// frequencies do not repeat).
+    RealSchur,
+    /// The complex Schur form (small models, repeated frequencies, or a real
+    /// decomposition whose residual failed).
+    Complex,
 }
 
 /// Builds A for `sys`.
@@ -68,9 +83,9 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
     // Identical parts (occupants, wheels) repeat their undamped frequencies
     // and so their poles: such a model goes to the complex solver at once.
     // So does a small one, where the complex solver costs little and its
-    // vectors are a little better: the phase of `seated-upright`'s
-    // head_pitch transmissibility at 12 Hz (a small response) agrees with
-    // the direct solve to 4·10⁻¹¹ through them, 2·10⁻⁹ through the real ones.
+    // vectors are a little better: through the real ones, the phase of
+    // `seated-upright`'s small head_pitch response at 12 Hz moved by 2·10⁻⁹
+    // of itself, away from the direct solve and past the golden files' 10⁻⁹.
     let real = if size < REAL_SCHUR_FROM || repeated_frequencies(sys) {
         Err(AnalysisError::NoConvergence("the damped modes"))
     } else {
@@ -86,8 +101,8 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
             let residual = residual(&a, norm_a, &poles, &vectors);
             Ok((poles, vectors, residual))
         });
-    let (poles, vectors, residual) = match real {
-        Ok(found) if found.2 <= RESIDUAL => found,
+    let (poles, vectors, residual, solver) = match real {
+        Ok((p, v, r)) if r <= RESIDUAL => (p, v, r, Solver::RealSchur),
         _ => {
             let ac = Mat::from_fn(size, size, |i, j| c64::new(a[(i, j)], 0.0));
             let evd = ac
@@ -97,7 +112,7 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
             finite(&poles)?;
             let vectors = evd.U().to_owned();
             let residual = residual(&a, norm_a, &poles, &vectors);
-            (poles, vectors, residual)
+            (poles, vectors, residual, Solver::Complex)
         }
     };
     if residual > RESIDUAL {
@@ -111,6 +126,7 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
         poles,
         vectors,
         residual,
+        solver,
     })
 }
 
@@ -118,8 +134,10 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
 /// identical parts repeat theirs to rounding, while the top modes of a long
 /// chain lie closer than 10⁻⁶), rigid-body modes included.
 fn repeated_frequencies(sys: &System) -> bool {
+    // Without undamped modes (a nonlinear system's state matrix) nothing
+    // says the poles are distinct: the complex solver.
     let Ok(modes) = super::undamped::undamped_modes(sys) else {
-        return false;
+        return true;
     };
     let scale = modes
         .modes
@@ -168,12 +186,12 @@ fn residual(a: &Mat<f64>, norm_a: f64, poles: &[c64], vectors: &Mat<c64>) -> f64
             vnorm += v.norm_sqr();
         }
         let denom = (norm_a + lambda.norm()) * f64::sqrt(vnorm);
-        if denom > 0.0 {
-            worst = worst.max(res.sqrt() / denom);
-        }
-        if res.is_nan() {
+        let ratio = res.sqrt() / denom;
+        // A zero, infinite or NaN vector is no eigenvector: it fails.
+        if !(vnorm > 0.0 && ratio.is_finite()) {
             return f64::INFINITY;
         }
+        worst = worst.max(ratio);
     }
     worst
 }
