@@ -95,7 +95,6 @@ impl Blocks {
 
     /// Adds `weight·w wᵀ` where `w = [a; b]` over coordinates then inputs.
     pub(crate) fn add_square(&mut self, weight: f64, w: &[f64]) {
-        let n = self.qq.nrows();
         // Only the motions in w: an element's cost is its own size squared,
         // not the model's.
         let nonzero: Vec<(usize, f64)> = w
@@ -107,14 +106,20 @@ impl Blocks {
         for &(i, wi) in &nonzero {
             for &(j, wj) in &nonzero {
                 // wi·wj first: exactly symmetric (products commute, chains do not).
-                let v = weight * (wi * wj);
-                match (i < n, j < n) {
-                    (true, true) => self.qq[(i, j)] += v,
-                    (true, false) => self.qu[(i, j - n)] += v,
-                    (false, false) => self.uu[(i - n, j - n)] += v,
-                    (false, true) => {}
-                }
+                self.add(i, j, weight * (wi * wj));
             }
+        }
+    }
+
+    /// Adds `v` at variables (i, j), numbered coordinates then inputs; the
+    /// input–coordinate entries are the transpose of `qu` and not kept.
+    pub(crate) fn add(&mut self, i: usize, j: usize, v: f64) {
+        let n = self.qq.nrows();
+        match (i < n, j < n) {
+            (true, true) => self.qq[(i, j)] += v,
+            (true, false) => self.qu[(i, j - n)] += v,
+            (false, false) => self.uu[(i - n, j - n)] += v,
+            (false, true) => {}
         }
     }
 }

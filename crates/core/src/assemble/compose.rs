@@ -162,13 +162,7 @@ impl Model {
                         for &(i, ji) in row_r {
                             for &(j, jj) in row_c {
                                 // ji·jj first: (i, j) and (j, i) alike.
-                                let v = f * (ji * jj);
-                                match (i < n, j < n) {
-                                    (true, true) => b.qq[(i, j)] += v,
-                                    (true, false) => b.qu[(i, j - n)] += v,
-                                    (false, false) => b.uu[(i - n, j - n)] += v,
-                                    (false, true) => {}
-                                }
+                                b.add(i, j, f * (ji * jj));
                             }
                         }
                     }

@@ -2,7 +2,7 @@
 
 use faer::c64;
 
-use super::state::state_eigen;
+use super::state::state_eigen_given;
 use crate::error::AnalysisError;
 use crate::system::System;
 
@@ -98,9 +98,11 @@ const REAL_TOL: f64 = 1e-7;
 /// nonlinear elements.
 pub fn damped_modes(sys: &System) -> Result<DampedModes, AnalysisError> {
     sys.require_linear()?;
-    let eig = state_eigen(sys)?;
+    // Once, for the solver's choice and the rigid-body poles.
+    let undamped = super::undamped::undamped_modes(sys);
+    let eig = state_eigen_given(sys, undamped.as_ref().ok())?;
     let scale = eig.poles.iter().fold(0.0f64, |s, p| s.max(p.norm()));
-    let rigid = rigid_poles(sys, &eig.poles, scale)?;
+    let rigid = rigid_poles(undamped, &eig.poles, scale)?;
     let mut modes = Vec::new();
     for (i, &p) in eig.poles.iter().enumerate() {
         let mag = p.norm();
@@ -130,12 +132,16 @@ pub fn damped_modes(sys: &System) -> Result<DampedModes, AnalysisError> {
 /// double zero, one of a pair of like size. So a slow real pole or a slow
 /// mode of a model without free modes is never called rigid, however stiff
 /// the rest of it.
-fn rigid_poles(sys: &System, poles: &[c64], scale: f64) -> Result<Vec<bool>, AnalysisError> {
+fn rigid_poles(
+    undamped: Result<super::Modes, AnalysisError>,
+    poles: &[c64],
+    scale: f64,
+) -> Result<Vec<bool>, AnalysisError> {
     let mut rigid = vec![false; poles.len()];
     if scale == 0.0 {
         return Ok(vec![true; poles.len()]);
     }
-    let free = super::undamped::undamped_modes(sys)?
+    let free = undamped?
         .modes
         .iter()
         .filter(|m| m.kind == super::ModeKind::RigidBody)

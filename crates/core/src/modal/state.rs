@@ -13,7 +13,7 @@
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, c64};
 
-use super::undamped::mass_factor;
+use super::undamped::{Modes, mass_factor};
 use crate::error::AnalysisError;
 use crate::system::System;
 
@@ -71,6 +71,15 @@ pub fn state_matrix(sys: &System) -> Result<Mat<f64>, AnalysisError> {
 /// [`AnalysisError::Inaccurate`] (`"damped modes"`) when the largest relative
 /// residual ‖A v − λ v‖ / ((‖A‖ + |λ|)‖v‖) exceeds 10⁻⁸.
 pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
+    state_eigen_given(sys, super::undamped::undamped_modes(sys).as_ref().ok())
+}
+
+/// As [`state_eigen`], with the undamped modes already computed (`None`
+/// when they could not be: the complex solver then decides).
+pub(crate) fn state_eigen_given(
+    sys: &System,
+    undamped: Option<&Modes>,
+) -> Result<StateEigen, AnalysisError> {
     let a = state_matrix(sys)?;
     let size = a.nrows();
     if (0..size).any(|j| a.col(j).iter().any(|v| !v.is_finite())) {
@@ -86,7 +95,7 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
     // vectors are a little better: through the real ones, the phase of
     // `seated-upright`'s small head_pitch response at 12 Hz moved by 2·10⁻⁹
     // of itself, away from the direct solve and past the golden files' 10⁻⁹.
-    let real = if size < REAL_SCHUR_FROM || repeated_frequencies(sys) {
+    let real = if size < REAL_SCHUR_FROM || undamped.is_none_or(repeated_frequencies) {
         Err(AnalysisError::NoConvergence("the damped modes"))
     } else {
         a.eigen()
@@ -133,12 +142,9 @@ pub fn state_eigen(sys: &System) -> Result<StateEigen, AnalysisError> {
 /// Whether two undamped frequencies coincide (to 10⁻¹⁰ of the largest ω²:
 /// identical parts repeat theirs to rounding, while the top modes of a long
 /// chain lie closer than 10⁻⁶), rigid-body modes included.
-fn repeated_frequencies(sys: &System) -> bool {
-    // Without undamped modes (a nonlinear system's state matrix) nothing
-    // says the poles are distinct: the complex solver.
-    let Ok(modes) = super::undamped::undamped_modes(sys) else {
-        return true;
-    };
+/// Without undamped modes (a nonlinear system's state matrix) nothing says
+/// the poles are distinct, and the complex solver is taken.
+fn repeated_frequencies(modes: &Modes) -> bool {
     let scale = modes
         .modes
         .iter()

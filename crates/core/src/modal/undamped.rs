@@ -114,10 +114,11 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
     let llt = mass_factor(sys)?;
     let l = llt.L();
     // A diagonal M (point masses, a chain) makes L⁻¹ K L⁻ᵀ a scaling.
-    let diagonal = super::products::diagonal(m);
+    // 1/√mᵢ of a diagonal M, computed once for A and for the shapes.
+    let diagonal: Option<Vec<f64>> =
+        super::products::diagonal(m).map(|d| d.iter().map(|v| v.sqrt().recip()).collect());
     let a = match &diagonal {
-        Some(d) => {
-            let s: Vec<f64> = d.iter().map(|v| v.sqrt().recip()).collect();
+        Some(s) => {
             // s_i·s_j first: exactly symmetric.
             Mat::from_fn(n, n, |i, j| k[(i, j)] * (s[i] * s[j]))
         }
@@ -136,13 +137,12 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
     drop(a);
     let mut shapes = evd.U().to_owned();
     match &diagonal {
-        Some(d) => {
-            let s: Vec<f64> = d.iter().map(|v| v.sqrt().recip()).collect();
+        Some(s) => {
             for j in 0..n {
                 shapes
                     .col_mut(j)
                     .iter_mut()
-                    .zip(&s)
+                    .zip(s)
                     .for_each(|(x, s)| *x *= s);
             }
         }

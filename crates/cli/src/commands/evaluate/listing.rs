@@ -71,9 +71,8 @@ fn records_up_to(args: &[PathBuf], limit: usize) -> Result<Vec<PathBuf>> {
             );
         }
         found.sort();
-        for path in found {
-            push(&mut out, path)?;
-        }
+        // Already bounded by the count while listing.
+        out.extend(found);
     }
     Ok(out)
 }
