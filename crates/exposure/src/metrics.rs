@@ -36,6 +36,11 @@ impl Sum {
     fn value(&self) -> f64 {
         self.sum + self.c
     }
+
+    fn merge(&mut self, other: Sum) {
+        self.add(other.sum);
+        self.c += other.c;
+    }
 }
 
 /// Where in `block` the sum of fourth powers, from `before`, stops being
@@ -234,6 +239,49 @@ impl Metrics {
             self.running(block);
             self.n += block.len() as u64;
         }
+    }
+
+    /// Metrics of a stretch of a record that starts at sample `first`
+    /// (0-based): times are counted from the record's start.
+    pub(crate) fn starting_at(fs_hz: f64, tau_s: f64, first: u64) -> Self {
+        let mut m = Metrics::new(fs_hz, tau_s);
+        m.n = first;
+        m
+    }
+
+    /// Takes the samples just before a stretch into the running windows
+    /// only: their sums, peak and maxima belong to the stretch before.
+    pub(crate) fn warm(&mut self, samples: &[f64]) {
+        for block in samples.chunks(BLOCK) {
+            self.running(block);
+            self.n += block.len() as u64;
+        }
+        (self.max_window, self.max_window_at, self.max_exp) = (0.0, 0, 0.0);
+    }
+
+    /// Appends the metrics of the stretch that follows this one (made by
+    /// [`Self::starting_at`] where this one ends, warmed with this one's
+    /// last samples). Maxima keep the first time they are reached, as one
+    /// pass does. An overflow is each stretch's own: whether the record's
+    /// sums overflow is [`Self::sums_finite`] of the result.
+    pub(crate) fn merge(&mut self, later: Metrics) {
+        self.sum2.merge(later.sum2);
+        self.sum4.merge(later.sum4);
+        if later.peak > self.peak {
+            (self.peak, self.peak_at) = (later.peak, later.peak_at);
+        }
+        if later.max_window > self.max_window {
+            (self.max_window, self.max_window_at) = (later.max_window, later.max_window_at);
+        }
+        self.max_exp = larger(self.max_exp, later.max_exp);
+        self.overflow_at = self.overflow_at.or(later.overflow_at);
+        (self.n, self.ring, self.pos, self.window, self.exp) =
+            (later.n, later.ring, later.pos, later.window, later.exp);
+    }
+
+    /// True when the sums of squares and fourth powers are finite.
+    pub(crate) fn sums_finite(&self) -> bool {
+        self.sum2.value().is_finite() && self.sum4.value().is_finite()
     }
 
     /// The linear and exponential running mean squares over `block`.

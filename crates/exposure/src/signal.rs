@@ -69,6 +69,18 @@ impl Source for Slice<'_> {
     fn progress(&self) -> (u64, Option<u64>) {
         (self.at as u64, Some(self.x.len() as u64))
     }
+    fn total_samples(&self) -> Option<u64> {
+        Some(self.x.len() as u64)
+    }
+    fn part(&self, start: u64, end: u64) -> Option<Result<Box<dyn Source + '_>, ExposureError>> {
+        let end = (end as usize).min(self.x.len());
+        Some(Ok(Box::new(Slice {
+            fs: self.fs,
+            x: &self.x[..end],
+            at: (start as usize).min(end),
+            name: self.name.clone(),
+        })))
+    }
 }
 
 /// Evaluates `x` (m/s², or rad/s² for a rotational axis), sampled at

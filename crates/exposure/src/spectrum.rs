@@ -92,12 +92,17 @@ impl Spectrum {
     pub fn new(fs_hz: f64, weighting: Weighting) -> Self {
         // Lowest band 0.1 Hz: width 0.1·(10^0.05 − 10^−0.05) ≈ 0.0231 Hz,
         // three bins of fs/len each.
+        Self::with_segment(fs_hz, weighting, Self::segment_len_at(fs_hz))
+    }
+
+    /// The segment length at `fs_hz`: the lowest band (0.1 Hz, about
+    /// 0.0231 Hz wide) holds three bins of fs/len.
+    pub(crate) fn segment_len_at(fs_hz: f64) -> usize {
         let lowest = 10f64.powf(FIRST_N as f64 / 10.0);
         let width = lowest * (10f64.powf(0.05) - 10f64.powf(-0.05));
-        let len = ((3.0 * fs_hz / width).ceil() as usize)
+        ((3.0 * fs_hz / width).ceil() as usize)
             .next_power_of_two()
-            .clamp(256, MAX_SEGMENT);
-        Self::with_segment(fs_hz, weighting, len)
+            .clamp(256, MAX_SEGMENT)
     }
 
     fn with_segment(fs_hz: f64, weighting: Weighting, len: usize) -> Self {
@@ -162,6 +167,15 @@ impl Spectrum {
             *p += x.norm_sqr();
         }
         self.segments += 1;
+    }
+
+    /// Adds the segments of `later`, a spectrum of the same rate and
+    /// weighting whose samples start where a segment of this one would.
+    pub(crate) fn merge(&mut self, later: &Spectrum) {
+        for (p, q) in self.power.iter_mut().zip(&later.power) {
+            *p += q;
+        }
+        self.segments += later.segments;
     }
 
     /// The band spectrum. A record shorter than one segment is transformed

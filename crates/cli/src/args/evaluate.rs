@@ -66,8 +66,10 @@ pub struct EvaluateArgs {
     /// for the .wav and .csv records in it, by name.
     #[arg(long)]
     pub per_file: bool,
-    /// Threads of --per-file (default: every core).
-    #[arg(long, value_name = "N", requires = "per_file")]
+    /// Threads (default: every core): with --per-file, files side by
+    /// side; else stretches of each long record (WAV) side by side, which
+    /// agree with one pass to rounding.
+    #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// Also draw each axis to FILE (.svg or .png): the weighted
     /// acceleration with its running r.m.s. and MTVV, the one-third-octave

@@ -218,20 +218,24 @@ pub fn class_arg(
 /// The most threads a command starts, per core.
 pub const THREADS_PER_CORE: usize = 4;
 
-/// The thread pool of `--threads` (default: every core), refused as
-/// `--threads N: give 1 to …` beyond [`THREADS_PER_CORE`] a core.
-pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+/// The number of threads `--threads` asks for (default: every core),
+/// refused as `--threads N: give 1 to …` beyond [`THREADS_PER_CORE`] a core.
+pub fn thread_count(threads: Option<usize>) -> Result<usize> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if let Some(t) = threads
-        && (t == 0 || t > THREADS_PER_CORE * cores)
-    {
-        anyhow::bail!(
+    match threads {
+        Some(t) if t == 0 || t > THREADS_PER_CORE * cores => anyhow::bail!(
             "--threads {t}: give 1 to {} ({THREADS_PER_CORE} per core on this machine's {cores})",
             THREADS_PER_CORE * cores
-        );
+        ),
+        Some(t) => Ok(t),
+        None => Ok(cores),
     }
+}
+
+/// The thread pool of `--threads`, as [`thread_count`].
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
     Ok(rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
+        .num_threads(thread_count(threads)?)
         .build()?)
 }
 

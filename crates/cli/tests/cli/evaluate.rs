@@ -1733,7 +1733,6 @@ fn per_file_errors() {
         .error_with(&["--duration: 2 durations for 1 files; give one for all, or one per file"]);
     with(&["--tau", "0"]).error_with(&["--tau: τ = 0 s is not a positive time"]);
     evaluate(&["-", "--per-file"]).error_with(&["-: --per-file reads files, not standard input"]);
-    evaluate(&[&p, "--threads", "2"]).error_with(&["--per-file"]);
 }
 
 /// A directory stands for its records, by name; other files and folders in

@@ -28,4 +28,5 @@ mod sensitivity;
 mod shock;
 mod signal;
 mod simulate;
+mod stretches;
 mod sweep;

@@ -87,4 +87,53 @@ impl Source for MemorySource {
     fn progress(&self) -> (u64, Option<u64>) {
         (self.pos as u64, Some(self.data[0].len() as u64))
     }
+
+    fn total_samples(&self) -> Option<u64> {
+        Some(self.data[0].len() as u64)
+    }
+
+    fn part(&self, start: u64, end: u64) -> Option<Result<Box<dyn Source + '_>, ExposureError>> {
+        let end = (end as usize).min(self.data[0].len());
+        let start = (start as usize).min(end);
+        Some(Ok(Box::new(View {
+            fs: self.fs,
+            channels: &self.channels,
+            data: &self.data,
+            pos: start,
+            end,
+        })))
+    }
+}
+
+/// Samples `pos..end` of a [`MemorySource`], read without copying the rest.
+struct View<'a> {
+    fs: f64,
+    channels: &'a [String],
+    data: &'a [Vec<f64>],
+    pos: usize,
+    end: usize,
+}
+
+impl Source for View<'_> {
+    fn fs_hz(&self) -> f64 {
+        self.fs
+    }
+
+    fn channels(&self) -> &[String] {
+        self.channels
+    }
+
+    fn read(&mut self, max: usize, out: &mut [Vec<f64>]) -> Result<usize, ExposureError> {
+        let n = max.min(self.end - self.pos);
+        for (o, d) in out.iter_mut().zip(self.data) {
+            o.clear();
+            o.extend_from_slice(&d[self.pos..self.pos + n]);
+        }
+        self.pos += n;
+        Ok(n)
+    }
+
+    fn progress(&self) -> (u64, Option<u64>) {
+        (self.pos as u64, Some(self.end as u64))
+    }
 }

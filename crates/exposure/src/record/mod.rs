@@ -54,6 +54,26 @@ pub trait Source: Send {
     fn read(&mut self, max: usize, out: &mut [Vec<f64>]) -> Result<usize, ExposureError>;
     /// Work done and, when known, in all (bytes or samples), for progress bars.
     fn progress(&self) -> (u64, Option<u64>);
+    /// Samples (per channel) in the record, when known before it is read:
+    /// [`WavSource`] and [`MemorySource`]; `None` for a [`CsvSource`].
+    fn total_samples(&self) -> Option<u64> {
+        None
+    }
+    /// A reader of samples `start..end` (0-based, clamped to the record) of
+    /// the same record, independent of this one and of its position: the
+    /// file opened again at `start`, or a view of the samples in memory; so
+    /// that stretches of a long record are read on several threads. Its
+    /// samples are numbered as in the whole record (in its errors and its
+    /// [`Source::progress`]). `None` when the record can only be read in
+    /// order: a CSV file or standard input, or a WAV layout that hound
+    /// decodes.
+    ///
+    /// # Errors
+    /// [`ExposureError::Io`] when the file cannot be opened again or
+    /// positioned.
+    fn part(&self, _start: u64, _end: u64) -> Option<Result<Box<dyn Source + '_>, ExposureError>> {
+        None
+    }
 }
 
 /// Opens `path` as WAV (by its `.wav` extension) or else as CSV.

@@ -10,8 +10,8 @@
 //! no more than it needs, so the bytes it took for that sample are counted.
 
 use std::fs::File;
-use std::io::{BufReader, Read};
-use std::path::Path;
+use std::io::{BufReader, Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -105,9 +105,18 @@ enum Data {
     Hound(hound::WavReader<Counting<BufReader<File>>>),
 }
 
+/// Where a raw layout's samples start in the file, to read parts of it.
+struct Origin {
+    path: PathBuf,
+    /// Byte offset of the first sample.
+    offset: u64,
+}
+
 /// A WAV record.
 pub struct WavSource {
     data: Data,
+    /// `None` for hound's layouts, and for a part.
+    origin: Option<Origin>,
     channels: Vec<String>,
     fs: f64,
     scale: f64,
@@ -207,6 +216,12 @@ impl WavSource {
             None => return Err(ExposureError::Empty),
         };
         let width = taken.load(Ordering::Relaxed) - before;
+        // hound reads no further than the sample it returns: its bytes
+        // start at `before`.
+        let origin = Origin {
+            path: path.to_path_buf(),
+            offset: before,
+        };
         let layout = match (float, spec.bits_per_sample, width) {
             (true, 32, 4) => Some(Layout::F32),
             (false, 16, 2) => Some(Layout::I16),
@@ -214,6 +229,7 @@ impl WavSource {
             (false, 32, 4) => Some(Layout::I32),
             _ => None,
         };
+        let origin = layout.map(|_| origin);
         let data = match layout {
             Some(layout) => Data::Raw {
                 reader: reader.into_inner(),
@@ -234,6 +250,7 @@ impl WavSource {
         Ok(WavSource {
             channels,
             data,
+            origin,
             fs,
             scale,
             float,
@@ -343,5 +360,42 @@ impl Source for WavSource {
 
     fn progress(&self) -> (u64, Option<u64>) {
         (self.samples, Some(self.total))
+    }
+
+    fn total_samples(&self) -> Option<u64> {
+        Some(self.total)
+    }
+
+    fn part(&self, start: u64, end: u64) -> Option<Result<Box<dyn Source + '_>, ExposureError>> {
+        let (origin, layout) = match (&self.origin, &self.data) {
+            (Some(o), Data::Raw { layout, .. }) => (o, *layout),
+            _ => return None,
+        };
+        let end = end.min(self.total);
+        let start = start.min(end);
+        let io = |e: std::io::Error| ExposureError::Io(e.to_string());
+        let frame = (self.channels.len() * layout.bytes()) as u64;
+        let open = || -> Result<Box<dyn Source + '_>, ExposureError> {
+            let mut file = File::open(&origin.path).map_err(io)?;
+            file.seek(SeekFrom::Start(origin.offset + start * frame))
+                .map_err(io)?;
+            Ok(Box::new(WavSource {
+                data: Data::Raw {
+                    reader: Counting::new(BufReader::with_capacity(1 << 16, file)),
+                    layout,
+                    first: None,
+                    bytes: Vec::new(),
+                    values: Vec::new(),
+                },
+                origin: None,
+                channels: self.channels.clone(),
+                fs: self.fs,
+                scale: self.scale,
+                float: self.float,
+                samples: start,
+                total: end,
+            }))
+        };
+        Some(open())
     }
 }

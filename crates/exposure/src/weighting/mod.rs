@@ -243,6 +243,37 @@ impl Weighting {
         10.0 * self.parameters().f2
     }
 
+    /// The time (s) in which any state the weighting's filter is left in
+    /// dies away to 10⁻²⁰ of itself: ln 10²⁰ / σ, with σ (s⁻¹) the slowest
+    /// decay rate of its poles, ω/2Q for a resonant pair and the smaller
+    /// root for an overdamped one. The digital filter has the same poles
+    /// (z = e^{sT}). A stretch of a record filtered from rest this long
+    /// before it agrees with the record filtered from its start, to
+    /// rounding: 26 s for Wk (the 0.4 Hz high-pass), 130 s for Wf (0.08 Hz).
+    ///
+    /// # Example
+    /// ```
+    /// use bodyvib_exposure::Weighting;
+    /// // Wk's slowest poles are its Butterworth high-pass at 0.4 Hz: σ = 2π·0.4/√2.
+    /// let sigma = 2.0 * std::f64::consts::PI * 0.4 / 2f64.sqrt();
+    /// assert!((Weighting::Wk.settling_time_s() - 1e20f64.ln() / sigma).abs() < 1e-9);
+    /// ```
+    pub fn settling_time_s(self) -> f64 {
+        let slowest = self
+            .sections()
+            .iter()
+            .map(|s| {
+                let zeta = 0.5 / s.q;
+                if zeta >= 1.0 {
+                    s.omega * (zeta - (zeta * zeta - 1.0).sqrt())
+                } else {
+                    s.omega * zeta
+                }
+            })
+            .fold(f64::INFINITY, f64::min);
+        1e20f64.ln() / slowest
+    }
+
     /// The name, e.g. `Wk`.
     pub fn name(self) -> &'static str {
         match self {

@@ -80,6 +80,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         tau_s: args.tau,
         spectrum: !args.no_spectrum || args.plot.is_some(),
         trace_points: args.plot.as_ref().map(|_| 1200),
+        threads: super::thread_count(args.threads)?,
         ..EvalOptions::default()
     };
     let read = ReadOptions {
@@ -125,18 +126,24 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
             Some(out) => Some(Export::new(out, &axes, source.channels(), source.fs_hz())?),
             None => None,
         };
-        let result = evaluate_with(
-            source.as_mut(),
-            &axes,
-            &options,
-            &mut update,
-            &mut |axis, x| {
-                if let Some(m) = &mut meter {
-                    m.push(axis, x);
-                }
-                export.as_mut().map_or(Ok(()), |e| e.push(axis, x))
-            },
-        );
+        // Without a taker of the weighted signals, long records go in
+        // stretches on --threads.
+        let result = if meter.is_none() && export.is_none() {
+            evaluate(source.as_mut(), &axes, &options, &mut update)
+        } else {
+            evaluate_with(
+                source.as_mut(),
+                &axes,
+                &options,
+                &mut update,
+                &mut |axis, x| {
+                    if let Some(m) = &mut meter {
+                        m.push(axis, x);
+                    }
+                    export.as_mut().map_or(Ok(()), |e| e.push(axis, x))
+                },
+            )
+        };
         let result = match (result, export.as_mut().and_then(|e| e.failed.take())) {
             (_, Some(e)) => return Err(e),
             (r, None) => r.map_err(at)?,

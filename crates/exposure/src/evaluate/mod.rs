@@ -1,12 +1,16 @@
 //! Evaluation of a record: which channel is which axis, then one streaming
 //! pass that weights every axis and accumulates its quantities and spectrum.
 
+mod lane;
+mod parts;
+
 use crate::context::Context;
 use crate::error::ExposureError;
-use crate::metrics::{Metrics, Summary, larger};
+use crate::metrics::Summary;
 use crate::record::Source;
-use crate::spectrum::{Band, Spectrum};
-use crate::weighting::{Weighting, WeightingFilter};
+use crate::spectrum::Band;
+use crate::weighting::Weighting;
+use lane::Lane;
 
 /// One axis to evaluate.
 #[derive(Debug, Clone, PartialEq)]
@@ -190,6 +194,12 @@ pub struct EvalOptions {
     /// Keep a plot-sized trace of each weighted signal with about this many
     /// points (see [`crate::trace`]); none when `None`.
     pub trace_points: Option<usize>,
+    /// Threads for one long record (1, the default: one pass). With more,
+    /// [`evaluate`] reads stretches of the record side by side when it can
+    /// be read from any sample (WAV, memory), is long enough, and no trace
+    /// is kept; each stretch is filtered from rest well before it starts, so
+    /// the results agree with one pass to rounding (see `docs/methods.md`).
+    pub threads: usize,
 }
 
 impl Default for EvalOptions {
@@ -199,6 +209,7 @@ impl Default for EvalOptions {
             spectrum: true,
             block: 1 << 16,
             trace_points: None,
+            threads: 1,
         }
     }
 }
@@ -230,52 +241,10 @@ pub struct AxisResult {
     pub trace: Option<crate::trace::Trace>,
 }
 
-/// Mean square and peak of the unweighted signal.
-#[derive(Default)]
-struct Plain {
-    n: u64,
-    sum: f64,
-    sum2: f64,
-    peak: f64,
-}
-
-impl Plain {
-    fn push(&mut self, x: &[f64]) {
-        // Per block in plain arithmetic, then added: blocks are ≤ 2^16
-        // samples. Eight independent lanes, so that the sum vectorises and
-        // is not one addition's latency a sample.
-        let (mut s, mut p, mut m) = ([0.0f64; 8], [self.peak; 8], [0.0f64; 8]);
-        let mut chunks = x.chunks_exact(8);
-        for c in &mut chunks {
-            for l in 0..8 {
-                m[l] += c[l];
-                s[l] += c[l] * c[l];
-                p[l] = larger(p[l], c[l].abs());
-            }
-        }
-        for &v in chunks.remainder() {
-            m[0] += v;
-            s[0] += v * v;
-            p[0] = larger(p[0], v.abs());
-        }
-        self.sum2 += s.iter().sum::<f64>();
-        self.sum += m.iter().sum::<f64>();
-        self.peak = p.iter().fold(0.0f64, |m, &v| larger(m, v));
-        self.n += x.len() as u64;
-    }
-}
-
-struct Lane {
-    spec: AxisSpec,
-    filter: WeightingFilter,
-    metrics: Metrics,
-    raw: Plain,
-    spectrum: Option<Spectrum>,
-    trace: Option<crate::trace::Trace>,
-}
-
-/// Evaluates `axes` of `source` in one pass. `progress` is called after every
-/// block with the source's progress (done, total).
+/// Evaluates `axes` of `source`: in one pass, or in stretches on
+/// [`EvalOptions::threads`] threads (a record read from any sample, long
+/// enough, without a trace). `progress` is called after every block with
+/// the source's progress (done, total), from this thread.
 ///
 /// # Errors
 /// [`ExposureError::BadTau`] for a τ that is not finite and positive,
@@ -324,6 +293,11 @@ pub fn evaluate(
     options: &EvalOptions,
     progress: &mut dyn FnMut(u64, Option<u64>),
 ) -> Result<Vec<AxisResult>, ExposureError> {
+    // Anything the stretches cannot state as one pass would (an error, an
+    // overflow) is found by the pass itself.
+    if let Some(results) = parts::evaluate_parts(&*source, axes, options, progress) {
+        return Ok(results);
+    }
     evaluate_with(source, axes, options, progress, &mut |_, _| Ok(()))
 }
 
@@ -384,18 +358,7 @@ pub fn evaluate_with(
     }
     let mut lanes = axes
         .iter()
-        .map(|spec| {
-            Ok(Lane {
-                filter: spec.weighting.digital(fs)?,
-                metrics: Metrics::new(fs, options.tau_s),
-                raw: Plain::default(),
-                spectrum: options.spectrum.then(|| Spectrum::new(fs, spec.weighting)),
-                trace: options
-                    .trace_points
-                    .map(|p| crate::trace::Trace::new(p, fs, options.tau_s)),
-                spec: spec.clone(),
-            })
-        })
+        .map(|spec| Lane::new(spec, fs, options, 0))
         .collect::<Result<Vec<_>, ExposureError>>()?;
     let mut blocks = vec![Vec::new(); source.channels().len()];
     let mut weighted = Vec::with_capacity(options.block);
@@ -422,55 +385,18 @@ pub fn evaluate_with(
         progress(done, total);
     }
     let names = source.channels().to_vec();
-    let mut tails = Vec::with_capacity(lanes.len());
     for (i, lane) in lanes.iter_mut().enumerate() {
-        let mut tail = Vec::new();
-        lane.filter.finish(&mut tail);
-        sink(i, &tail)?;
-        tails.push(tail);
+        weighted.clear();
+        lane.filter.finish(&mut weighted);
+        sink(i, &weighted)?;
+        lane.metrics.push(&weighted);
+        if let Some(t) = &mut lane.trace {
+            t.push(&weighted);
+        }
     }
     lanes
         .into_iter()
-        .zip(tails)
-        .map(|(mut lane, weighted)| {
-            lane.metrics.push(&weighted);
-            // Overflowed sums are no measurement: never a verdict.
-            if let Some(sample) = lane.metrics.overflow() {
-                return Err(ExposureError::Overflow {
-                    channel: names[lane.spec.channel].clone(),
-                    sample,
-                });
-            }
-            if let Some(t) = &mut lane.trace {
-                t.push(&weighted);
-            }
-            let raw = &lane.raw;
-            Ok(AxisResult {
-                channel: names[lane.spec.channel].clone(),
-                axis: lane.spec.axis,
-                weighting: lane.spec.weighting,
-                k: lane.spec.k,
-                fs_hz: fs,
-                weighted: lane.metrics.summary(),
-                unweighted_rms: if raw.n > 0 {
-                    (raw.sum2 / raw.n as f64).sqrt()
-                } else {
-                    0.0
-                },
-                unweighted_mean: if raw.n > 0 {
-                    raw.sum / raw.n as f64
-                } else {
-                    0.0
-                },
-                unweighted_peak: raw.peak,
-                spectrum: lane
-                    .spectrum
-                    .as_mut()
-                    .map(Spectrum::bands)
-                    .unwrap_or_default(),
-                trace: lane.trace,
-            })
-        })
+        .map(|lane| lane.result(&names, fs))
         .collect()
 }
 
