@@ -113,7 +113,8 @@ fn streaming_equals_whole_record() {
         assert!((s.a_w / rms - 1.0).abs() < 1e-12, "block {block}");
         assert!((s.vdv / vdv - 1.0).abs() < 1e-12);
         assert!((s.mtvv / mtvv - 1.0).abs() < 1e-9);
-        assert_eq!(s.peak, peak);
+        // Blocks of the filter's sixteen samples fall differently: rounding.
+        assert!((s.peak / peak - 1.0).abs() < 1e-12, "block {block}");
         assert!((s.duration_s - t).abs() < 1e-9);
     }
 }

@@ -68,7 +68,9 @@ proptest! {
         }
     }
 
-    /// Any split of a record into blocks gives bit-identical output.
+    /// Any split of a record into blocks gives the same output, to
+    /// rounding: the cascade runs sixteen samples at a time where a block
+    /// has them, and sample by sample otherwise.
     #[test]
     fn blocks_do_not_matter(
         w in weighting(),
@@ -83,6 +85,10 @@ proptest! {
         f.process(&x[..cut], &mut y);
         f.process(&x[cut..], &mut y);
         f.finish(&mut y);
-        prop_assert_eq!(whole, y);
+        prop_assert_eq!(whole.len(), y.len());
+        let scale = whole.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
+        for (a, b) in whole.iter().zip(&y) {
+            prop_assert!((a - b).abs() <= 1e-10 * scale, "{} vs {}", a, b);
+        }
     }
 }

@@ -210,7 +210,12 @@ fn streaming_in_pieces_equals_one_block() {
         g.process(chunk, &mut parts);
     }
     g.finish(&mut parts);
-    assert_eq!(whole, parts);
+    // To rounding: the cascade runs sixteen samples at a time where a piece has them.
+    assert_eq!(whole.len(), parts.len());
+    let scale = whole.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (a, b) in whole.iter().zip(&parts) {
+        assert!((a - b).abs() <= 1e-10 * scale, "{a} vs {b}");
+    }
     // One sample and none at all.
     let mut one = Vec::new();
     g.process(&[1.0], &mut one);

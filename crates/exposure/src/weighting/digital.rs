@@ -24,6 +24,7 @@ use num_complex::Complex64;
 
 use super::Weighting;
 use super::biquad::{self, Cascade, MAX_SECTIONS};
+use super::block::Blocked;
 use super::foh::Foh;
 use crate::error::ExposureError;
 
@@ -41,8 +42,8 @@ pub(crate) fn equalised(z: [f64; 5]) -> f64 {
 /// How the ramp-invariant filter is computed.
 #[derive(Debug, Clone)]
 enum Form {
-    /// Biquads (the usual case).
-    Cascade(Cascade, [[f64; 4]; MAX_SECTIONS]),
+    /// Biquads (the usual case), run in blocks.
+    Cascade(Cascade, Blocked, [[f64; 4]; MAX_SECTIONS]),
     /// The state-space recursion, when the cascade fails its check.
     StateSpace(StateSpace),
 }
@@ -103,6 +104,15 @@ impl StateSpace {
         self.state.iter_mut().for_each(|x| *x = 0.0);
         self.u_prev = 0.0;
     }
+}
+
+/// The state-space form's output for `x` from rest (no equaliser): a
+/// second realisation to test the cascade's forms against.
+#[cfg(test)]
+pub(crate) fn state_space_output(weighting: Weighting, fs_hz: f64, x: &[f64]) -> Vec<f64> {
+    let foh = Foh::new(weighting, fs_hz).unwrap();
+    let mut ss = StateSpace::new(&foh);
+    x.iter().map(|&u| ss.step(u)).collect()
 }
 
 /// A streaming weighting filter.
@@ -191,7 +201,10 @@ impl WeightingFilter {
         }
         let foh = Foh::new(weighting, fs_hz).map_err(ExposureError::Discretisation)?;
         let form = match biquad::design(weighting, &foh, fs_hz) {
-            Some(c) => Form::Cascade(c, [[0.0; 4]; MAX_SECTIONS]),
+            Some(c) => {
+                let blocked = Blocked::new(&c);
+                Form::Cascade(c, blocked, [[0.0; 4]; MAX_SECTIONS])
+            }
             None => Form::StateSpace(StateSpace::new(&foh)),
         };
         Ok(WeightingFilter {
@@ -222,7 +235,7 @@ impl WeightingFilter {
     /// Back to rest (as before the first sample).
     pub fn reset(&mut self) {
         match &mut self.form {
-            Form::Cascade(_, s) => *s = [[0.0; 4]; MAX_SECTIONS],
+            Form::Cascade(_, _, s) => *s = [[0.0; 4]; MAX_SECTIONS],
             Form::StateSpace(ss) => ss.reset(),
         }
         self.hist = [0.0; 4];
@@ -234,9 +247,15 @@ impl WeightingFilter {
     pub fn process(&mut self, input: &[f64], out: &mut Vec<f64>) {
         out.reserve(input.len());
         match &mut self.form {
-            Form::Cascade(c, state) => {
-                run_cascade(c, state, &mut self.hist, &mut self.count, input, out)
-            }
+            Form::Cascade(c, blocked, state) => run_cascade(
+                c,
+                blocked,
+                state,
+                &mut self.hist,
+                &mut self.count,
+                input,
+                out,
+            ),
             Form::StateSpace(ss) => {
                 equalise(&mut self.hist, &mut self.count, input, out, |v| ss.step(v))
             }
@@ -248,7 +267,7 @@ impl WeightingFilter {
     pub fn finish(&mut self, out: &mut Vec<f64>) {
         let form = &mut self.form;
         drain(&mut self.hist, self.count, out, |v| match form {
-            Form::Cascade(c, state) => c.step::<false>(state, v),
+            Form::Cascade(c, _, state) => c.step::<false>(state, v),
             Form::StateSpace(ss) => ss.step(v),
         });
         self.reset();
@@ -259,7 +278,7 @@ impl WeightingFilter {
     pub fn response(&self, frequency_hz: f64) -> Complex64 {
         let theta = 2.0 * std::f64::consts::PI * frequency_hz / self.fs;
         let h = match &self.form {
-            Form::Cascade(c, _) => c.response(theta),
+            Form::Cascade(c, _, _) => c.response(theta),
             Form::StateSpace(_) => self.foh.response(theta),
         };
         let eq = EQ[0] + 2.0 * EQ[1] * theta.cos() + 2.0 * EQ[2] * (2.0 * theta).cos();
@@ -272,6 +291,7 @@ impl WeightingFilter {
 /// biquad is then one instruction long.
 fn run_cascade(
     c: &Cascade,
+    blocked: &Blocked,
     state: &mut [[f64; 4]; MAX_SECTIONS],
     hist: &mut [f64; 4],
     count: &mut u64,
@@ -281,6 +301,7 @@ fn run_cascade(
     #[inline(always)]
     fn body<const FMA: bool>(
         c: &Cascade,
+        blocked: &Blocked,
         state: &mut [[f64; 4]; MAX_SECTIONS],
         hist: &mut [f64; 4],
         count: &mut u64,
@@ -312,7 +333,7 @@ fn run_cascade(
             *vi = equalised([w[0], w[1], w[2], w[3], w[4]]);
         }
         let mut st = *state;
-        c.run::<FMA>(&mut st, v);
+        blocked.run::<FMA>(c, &mut st, v);
         *state = st;
         // The history: the last four inputs.
         let mut h = before;
@@ -326,22 +347,22 @@ fn run_cascade(
         #[target_feature(enable = "avx2,fma")]
         fn fused(
             _: bodyvib_simd::Avx2Fma,
-            c: &Cascade,
+            (c, blocked): (&Cascade, &Blocked),
             state: &mut [[f64; 4]; MAX_SECTIONS],
             hist: &mut [f64; 4],
             count: &mut u64,
             input: &[f64],
             out: &mut Vec<f64>,
         ) {
-            body::<true>(c, state, hist, count, input, out)
+            body::<true>(c, blocked, state, hist, count, input, out)
         }
         if let Some(t) = bodyvib_simd::Avx2Fma::detect() {
             // SAFETY: `t` proves AVX2 and FMA, all `fused` enables.
-            unsafe { fused(t, c, state, hist, count, input, out) };
+            unsafe { fused(t, (c, blocked), state, hist, count, input, out) };
             return;
         }
     }
-    body::<false>(c, state, hist, count, input, out)
+    body::<false>(c, blocked, state, hist, count, input, out)
 }
 
 /// The outputs still pending behind the equaliser's look-ahead (`count`
@@ -396,8 +417,10 @@ pub(crate) fn equalise(
 mod tests {
     use super::*;
 
-    /// Blocks of any size give the same output, and the block loop (compact
-    /// state, equaliser pass) the same numbers as the sample-by-sample step.
+    /// Blocks of any size give the same output to rounding (the cascade
+    /// runs sixteen samples at a time where a block has them), and the
+    /// block loop (compact state, equaliser pass) the same numbers as the
+    /// sample-by-sample step.
     #[test]
     fn blocks_and_samples_give_the_same_output() {
         let x: Vec<f64> = (0..3_000)
@@ -418,9 +441,13 @@ mod tests {
             at = end;
         }
         f.finish(&mut pieces);
-        assert_eq!(whole, pieces);
+        assert_eq!(whole.len(), pieces.len());
+        let scale = whole.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (a, b) in whole.iter().zip(&pieces) {
+            assert!((a - b).abs() <= 1e-10 * scale, "{a} vs {b}");
+        }
         // The plain step, equaliser by hand.
-        let Form::Cascade(c, _) = &f.form else {
+        let Form::Cascade(c, _, _) = &f.form else {
             panic!("Wk at 1 kHz is a cascade")
         };
         let mut state = [[0.0; 4]; MAX_SECTIONS];

@@ -15,6 +15,7 @@
 //! [`Weighting::digital`] a digital realisation (see [`digital`]).
 
 mod biquad;
+mod block;
 pub mod digital;
 pub(crate) mod foh;
 mod section;
