@@ -82,18 +82,21 @@ def evaluate(
     *,
     tau: float = 1.0,
     spectrum: bool = False,
+    threads: int = 1,
 ) -> Evaluation:
     """Evaluates the signal ``x`` (m/s², or rad/s² for a rotational axis)
     sampled at ``fs`` Hz as ``axis`` (x, y, z, rx, ry, rz) of ``context``
     (health, comfort, backrest, feet, rotational) by ISO 2631-1: its
     weighting and k, a_w, VDV, MSDV, MTVV over ``tau`` s, peak and crest
-    factor, and with ``spectrum=True`` its one-third-octave bands.
+    factor, and with ``spectrum=True`` its one-third-octave bands. With
+    ``threads`` above 1, a long signal is evaluated in stretches side by
+    side, which agree with one pass to rounding.
 
     Raises ``ValueError`` for an axis the context does not weight, a
-    sampling rate too low for the weighting, no samples or a sample that is
-    not finite."""
+    sampling rate too low for the weighting, no samples, a sample that is
+    not finite, or ``threads`` 0 or beyond four a core."""
     return Evaluation.from_json(
-        _json.loads(_native.evaluate(x, fs, axis, context, tau, spectrum))
+        _json.loads(_native.evaluate(x, fs, axis, context, tau, spectrum, threads))
     )
 
 
@@ -148,13 +151,15 @@ def evaluate_file(
     weighting: Optional[str] = None,
     tau: float = 1.0,
     spectrum: bool = True,
+    threads: int = 1,
 ) -> ExposureReport:
     """Evaluates a record file (CSV with a time column or ``fs``; WAV) as
     ``bodyvib evaluate FILE`` does: the axes its columns name (or
     ``columns``, ``axis``, ``weighting`` as on the command line), and for
     health the day's exposure A(8) and VDV against the EU directive, for
     a daily ``duration`` (seconds, or text such as ``"2h"``, ``"1h30m"``;
-    default: the record's own length).
+    default: the record's own length). With ``threads`` above 1, a long WAV
+    record is read in stretches side by side (as ``--threads`` does).
 
     Raises ``bodyvib.ExposureError`` for a file that cannot be read or
     holds values that cannot be evaluated, ``ValueError`` for arguments."""
@@ -169,6 +174,7 @@ def evaluate_file(
         weighting,
         tau,
         spectrum,
+        threads,
     )
     report = ExposureReport.from_json(_json.loads(text))
     _warn_bare_duration(path, duration, report)

@@ -243,10 +243,12 @@ def evaluate(
     *,
     tau: float = 1.0,
     spectrum: bool = False,
+    threads: int = 1,
 ) -> Evaluation:
     """ISO 2631-1 evaluation of ``x`` (m/s², rad/s² for rx, ry, rz) at ``fs`` Hz as ``axis``
     of ``context``: a_w, VDV, MSDV, MTVV over ``tau`` s, crest factor, and one-third-octave
-    bands if ``spectrum``. Raises ValueError (arguments, no samples, a sample not finite), ExposureError (values too large)."""
+    bands if ``spectrum``; a long signal in stretches on ``threads``. Raises ValueError
+    (arguments, no samples, a sample not finite), ExposureError (values too large)."""
 
 def spinal_response(
     x: npt.ArrayLike, fs: float, method: Literal["digital", "annex-d", "fft"] = "digital"
@@ -286,6 +288,7 @@ def evaluate_file(
     weighting: str | None = None,
     tau: float = 1.0,
     spectrum: bool = True,
+    threads: int = 1,
 ) -> ExposureReport:
     """A CSV or WAV record evaluated as ``bodyvib evaluate FILE`` does, with the day's A(8)
     and VDV for health over ``duration`` (s, or ``"8h"``; default the record's length).

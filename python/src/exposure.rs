@@ -106,7 +106,8 @@ pub fn weight<'py>(
 /// The ISO 2631-1 evaluation of one axis, as JSON (see the Python
 /// `bodyvib.evaluate`).
 #[pyfunction]
-#[pyo3(signature = (x, fs, axis = "z", context = "health", tau = 1.0, spectrum = false))]
+#[pyo3(signature = (x, fs, axis = "z", context = "health", tau = 1.0, spectrum = false, threads = 1))]
+#[allow(clippy::too_many_arguments)]
 pub fn evaluate(
     py: Python<'_>,
     x: &Bound<'_, PyAny>,
@@ -115,6 +116,7 @@ pub fn evaluate(
     context: &str,
     tau: f64,
     spectrum: bool,
+    threads: usize,
 ) -> PyResult<String> {
     let axis = axis_of(axis)?;
     let context = context_of(context)?;
@@ -123,6 +125,7 @@ pub fn evaluate(
     let options = EvalOptions {
         tau_s: tau,
         spectrum,
+        threads: threads_arg(threads)?,
         ..EvalOptions::default()
     };
     let r = py
@@ -137,12 +140,28 @@ pub fn evaluate(
     json(&r)
 }
 
+/// The most threads an evaluation starts, per core (as the command line's
+/// `--threads`).
+const THREADS_PER_CORE: usize = 4;
+
+/// `threads`, refused when 0 or beyond [`THREADS_PER_CORE`] a core.
+fn threads_arg(threads: usize) -> PyResult<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if threads == 0 || threads > THREADS_PER_CORE * cores {
+        return Err(errors::value(format!(
+            "threads {threads}: give 1 to {} ({THREADS_PER_CORE} per core on this machine's {cores})",
+            THREADS_PER_CORE * cores
+        )));
+    }
+    Ok(threads)
+}
+
 /// The evaluation of a record file (CSV or WAV) as `bodyvib evaluate
 /// --format json` gives it, as JSON (see the Python
 /// `bodyvib.evaluate_file`).
 #[pyfunction]
 #[pyo3(signature = (path, context = "health", duration = None, fs = None, sensitivity = None,
-    columns = None, axis = None, weighting = None, tau = 1.0, spectrum = true))]
+    columns = None, axis = None, weighting = None, tau = 1.0, spectrum = true, threads = 1))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate_file(
     py: Python<'_>,
@@ -156,9 +175,11 @@ pub fn evaluate_file(
     weighting: Option<&str>,
     tau: f64,
     spectrum: bool,
+    threads: usize,
 ) -> PyResult<String> {
     let context = context_of(context)?;
     let exposure_s = duration_arg(duration, "duration")?;
+    let threads = threads_arg(threads)?;
     let weighting = weighting
         .map(str::parse::<Weighting>)
         .transpose()
@@ -171,6 +192,7 @@ pub fn evaluate_file(
     let options = EvalOptions {
         tau_s: tau,
         spectrum,
+        threads,
         ..EvalOptions::default()
     };
     let read = ReadOptions {
@@ -192,18 +214,25 @@ pub fn evaluate_file(
             let mut meter = (context == Context::RailComfort)
                 .then(|| RailMeter::new(source.fs_hz(), &axes))
                 .transpose()?;
-            let r = evaluate_with(
-                source.as_mut(),
-                &axes,
-                &options,
-                &mut |_, _| {},
-                &mut |i, x| {
-                    if let Some(m) = &mut meter {
+            let r = match &mut meter {
+                // Long records in stretches on `threads`.
+                None => bodyvib_exposure::evaluate::evaluate(
+                    source.as_mut(),
+                    &axes,
+                    &options,
+                    &mut |_, _| {},
+                )?,
+                Some(m) => evaluate_with(
+                    source.as_mut(),
+                    &axes,
+                    &options,
+                    &mut |_, _| {},
+                    &mut |i, x| {
                         m.push(i, x);
-                    }
-                    Ok(())
-                },
-            )?;
+                        Ok(())
+                    },
+                )?,
+            };
             Ok((
                 assess(context, vec![(r, exposure_s)]),
                 meter.map(RailMeter::finish),

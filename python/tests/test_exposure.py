@@ -145,3 +145,21 @@ def test_rail_comfort_from_a_file(tmp_path):
     assert report.en12299["n_mv"] == pytest.approx(n_mv, rel=1e-3)
     assert report.en12299["n_va"] is None
     assert len(report.en12299["continuous"]["cc_z"]) == 297
+
+
+def test_a_long_signal_in_stretches_is_the_one_pass_result():
+    # Two stretches of 2^18 samples at 200 Hz (44 min): noise on gravity
+    # with a shock near the join.
+    fs = 200.0
+    rng = np.random.default_rng(7)
+    x = 9.81 + np.convolve(rng.standard_normal(1 << 19), np.ones(4) / 4, mode="same")
+    x[(1 << 18) + 100 : (1 << 18) + 140] += 15.0
+    one = bodyvib.evaluate(x, fs, spectrum=True)
+    two = bodyvib.evaluate(x, fs, spectrum=True, threads=2)
+    for key in ("a_w", "vdv", "mtvv", "mtvv_exponential", "peak", "unweighted_rms"):
+        a, b = getattr(one, key), getattr(two, key)
+        assert abs(a - b) <= 1e-12 * abs(a), key
+    assert (one.peak_time_s, one.mtvv_time_s) == (two.peak_time_s, two.mtvv_time_s)
+    np.testing.assert_allclose(two.spectrum["rms"], one.spectrum["rms"], rtol=1e-12)
+    with pytest.raises(ValueError, match="threads 0: give 1 to"):
+        bodyvib.evaluate(x[:1000], fs, threads=0)

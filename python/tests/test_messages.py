@@ -67,6 +67,8 @@ def test_evaluate_file_arguments(tmp_path):
         bodyvib.evaluate_file(path, weighting="Wz")
     with pytest.raises(ValueError, match="τ|tau"):
         bodyvib.evaluate_file(path, tau=0.0)
+    with pytest.raises(ValueError, match="threads 1000000: give 1 to"):
+        bodyvib.evaluate_file(path, threads=1_000_000)
     empty = tmp_path / "empty.csv"
     empty.write_text("t,z\n")
     with pytest.raises(bodyvib.ExposureError, match="empty.csv: "):
