@@ -297,32 +297,31 @@ impl Metrics {
         while !rest.is_empty() {
             let k = (len - pos).min(rest.len());
             let (slots, new) = (&mut ring[pos..pos + k], &rest[..k]);
-            // Four samples a step: the changes' partial sums off the chain,
+            // Eight samples a step: the changes' partial sums off the chain,
             // one addition a step on it.
-            let mut i = 0;
-            while i + 4 <= k {
-                let d: [f64; 4] = std::array::from_fn(|l| {
-                    let a2 = new[i + l] * new[i + l];
-                    let d = a2 - slots[i + l];
-                    slots[i + l] = a2;
-                    d
-                });
-                let p1 = d[0] + d[1];
-                let w = [
-                    window + d[0],
-                    window + p1,
-                    window + (p1 + d[2]),
-                    window + (p1 + (d[2] + d[3])),
-                ];
-                window = w[3];
-                let top = larger(larger(w[0], w[1]), larger(w[2], w[3]));
+            let i = k / 8 * 8;
+            let steps = slots[..i].chunks_exact_mut(8).zip(new[..i].chunks_exact(8));
+            for (step, (slots, new)) in steps.enumerate() {
+                let mut d = [0.0f64; 8];
+                for l in 0..8 {
+                    let a2 = new[l] * new[l];
+                    d[l] = a2 - slots[l];
+                    slots[l] = a2;
+                }
+                let mut w = [0.0f64; 8];
+                let mut partial = 0.0;
+                for l in 0..8 {
+                    partial += d[l];
+                    w[l] = window + partial;
+                }
+                window = w[7];
+                let top = w.iter().fold(f64::NEG_INFINITY, |m, &x| larger(m, x));
                 if top > max_window {
-                    // The first of the four that reaches it.
+                    // The first of the eight that reaches it.
                     let l = w.iter().position(|&x| x == top).unwrap_or(0);
                     max_window = top;
-                    max_at = self.n + done + (i + l) as u64;
+                    max_at = self.n + done + (8 * step + l) as u64;
                 }
-                i += 4;
             }
             for (j, (slot, &a)) in slots[i..].iter_mut().zip(&new[i..]).enumerate() {
                 let a2 = a * a;
@@ -338,30 +337,43 @@ impl Metrics {
             rest = &rest[k..];
             if pos == len {
                 pos = 0;
-                // Re-add the window from scratch once per turn: no drift.
-                window = ring.iter().sum();
+                // Re-add the window from scratch once per turn: no drift;
+                // in eight lanes, not one addition's latency a slot.
+                let mut lanes = [0.0f64; 8];
+                let mut chunks = ring.chunks_exact(8);
+                for c in &mut chunks {
+                    for l in 0..8 {
+                        lanes[l] += c[l];
+                    }
+                }
+                window = chunks.remainder().iter().sum::<f64>() + lanes.iter().sum::<f64>();
             }
         }
         (self.pos, self.window, self.max_window, self.max_window_at) =
             (pos, window, max_window, max_at);
-        // e_n = d e_{n−1} + g a_n², four samples a step so that the chain is
-        // one multiply–add in four: e_{n+l} = d^{l+1} e_{n−1} + Σ_{i≤l} d^{l−i} q_i.
+        // e_n = d e_{n−1} + g a_n², eight samples a step so that the chain
+        // is one multiply–add in eight: e_{n+l} = d^{l+1} e_{n−1} + r_l with
+        // r_l = Σ_{i≤l} d^{l−i} q_i, off the chain.
         let (d, g) = (self.decay, self.gain);
-        let (d2, d3) = (d * d, d * d * d);
-        let d4 = d2 * d2;
-        let (mut e, mut max_e) = (self.exp, self.max_exp);
-        let mut quads = block.chunks_exact(4);
-        for p in &mut quads {
-            let q: [f64; 4] = std::array::from_fn(|l| g * p[l] * p[l]);
-            let r1 = d * q[0] + q[1];
-            let r2 = d * r1 + q[2];
-            let r3 = d * r2 + q[3];
-            let x = [d * e + q[0], d2 * e + r1, d3 * e + r2];
-            e = d4 * e + r3;
-            let m = larger(larger(x[0], x[1]), larger(x[2], e));
-            max_e = if m > max_e { m } else { max_e };
+        let mut powers = [d; 8];
+        for l in 1..8 {
+            powers[l] = powers[l - 1] * d;
         }
-        for &a in quads.remainder() {
+        let (mut e, mut max_e) = (self.exp, self.max_exp);
+        let mut steps = block.chunks_exact(8);
+        for p in &mut steps {
+            let mut r = [0.0f64; 8];
+            let mut acc = 0.0;
+            for l in 0..8 {
+                acc = d * acc + g * p[l] * p[l];
+                r[l] = acc;
+            }
+            let x: [f64; 8] = std::array::from_fn(|l| powers[l] * e + r[l]);
+            e = x[7];
+            let m = x.iter().fold(max_e, |m, &v| larger(m, v));
+            max_e = m;
+        }
+        for &a in steps.remainder() {
             e = d * e + g * a * a;
             max_e = if e > max_e { e } else { max_e };
         }
