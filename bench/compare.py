@@ -224,12 +224,16 @@ def main():
         n = int(hours * 3600 * 1000)
         wav = os.path.join(tmp, f"seat-{hours:g}h.wav")
         wav_f32(wav, n, 1000)
-        tb, ta, mb, ma = [], [], 0, 0
+        tb, ta, t1, mb, ma = [], [], [], 0, 0
         for _ in range(max(1, args.rounds // 2)):
+            # Every core (the default --threads: stretches side by side), then one.
             dt, rss, out = timed_rss([BODYVIB, "evaluate", wav, "--no-spectrum", "--format", "json"])
             ours = json.loads(out)["axes"][0]
             ta.append(dt)
             ma = max(ma, rss)
+            dt, _, out = timed_rss([BODYVIB, "evaluate", wav, "--no-spectrum", "--threads", "1", "--format", "json"])
+            one = json.loads(out)["axes"][0]
+            t1.append(dt)
             dt, rss, out = timed_rss([args.python, PEERS, "exposure", wav, "1"])
             peer = json.loads(out)
             tb.append(peer["times"][0])
@@ -239,12 +243,16 @@ def main():
         # whose error is 0.013 % in magnitude at fs = 10·f2: the quantities agree
         # to a fraction of a per cent.
         err = max(agree([ours["a_w"]], [c["a_w"]], 2e-3, "a_w"), agree([ours["vdv"]], [c["vdv"]], 5e-3, "VDV"), agree([ours["mtvv"]], [c["mtvv"]], 5e-3, "MTVV"))
+        # The stretches are the one pass to rounding.
+        agree([ours[k] for k in ("a_w", "vdv", "mtvv")], [one[k] for k in ("a_w", "vdv", "mtvv")], 1e-12, "stretches against one pass")
         a, b = statistics.median(ta), statistics.median(tb)
         # Bound: the weighting is a recursion, each biquad's feedback one FMA
         # (4 cycles) a sample, the four sections pipelined; reading 4 bytes a
         # sample from the page cache; whichever is longer.
         exposure_bound = max(n * 4 / CLOCK_HZ, 4 * n / PAGE_CACHE_BYTES_S)
-        rows.append((f"5. ISO 2631-1 of a {hours:g} h record at 1 kHz (Wk, a_w, VDV, MTVV; float WAV) — peak memory: bodyvib {ma / 2**20:.0f} MiB, phonometry {mb / 2**20:.0f} MiB (bodyvib: whole process; phonometry: `apply_weighting`, `vibration_dose_value`, `mtvv`)", b, a, err, exposure_bound / a))
+        cores = os.cpu_count()
+        rows.append((f"5. ISO 2631-1 of a {hours:g} h record at 1 kHz (Wk, a_w, VDV, MTVV; float WAV) — peak memory: bodyvib {ma / 2**20:.0f} MiB, phonometry {mb / 2**20:.0f} MiB (bodyvib: whole process, stretches on its {cores} cores, the default `--threads`; phonometry: `apply_weighting`, `vibration_dose_value`, `mtvv`)", b, a, err, exposure_bound / cores / a))
+        rows.append((f"5b. the same {hours:g} h with `--threads 1` (one pass)", b, statistics.median(t1), err, exposure_bound / statistics.median(t1)))
     # 6. Identification: 8 parameters of seated7 fitted to its apparent mass
     # and both transmissibilities (magnitude and phase, 60 points each) of
     # known factors, 12 starts, against scipy.optimize.least_squares.
