@@ -121,9 +121,16 @@ def main():
             A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
             return np.linalg.eig(A)
         s_d, (lam, _) = median_of(state_eig, r_d)
-        # One pole of each conjugate pair, the real ones as they are, by |λ|.
+        # One pole of each conjugate pair, the real ones as they are, by |λ|;
+        # where the counts differ (real poles of an overdamped pair, listed
+        # once a mode), the distance of each set's magnitudes to the other's.
         peer = np.abs(lam[lam.imag >= 0])
-        e_d = rel(c_d["magnitudes"], peer) if len(peer) == len(c_d["magnitudes"]) else float("nan")
+        ours_m = np.asarray(c_d["magnitudes"], float)
+        if len(peer) == len(ours_m):
+            e_d = rel(ours_m, peer)
+        else:
+            near = lambda a, b: float(np.max(np.min(np.abs(a[:, None] - b[None, :]), axis=1) / np.maximum(np.abs(a), 1e-300)))  # noqa: E731
+            e_d = max(near(ours_m, peer), near(peer, ours_m))
         # check, the whole process.
         t_c = whole([BODYVIB, "check", path], rounds)
         # Frequency responses, per point.

@@ -198,7 +198,7 @@ pub struct EvalOptions {
     /// [`evaluate`] reads stretches of the record side by side when it can
     /// be read from any sample (WAV, memory), is long enough, and no trace
     /// is kept; each stretch is filtered from rest well before it starts, so
-    /// the results agree with one pass to rounding (see `docs/methods.md`).
+    /// the results agree with one pass to rounding (`docs/exposure.md`, section 2).
     pub threads: usize,
 }
 

@@ -5,6 +5,7 @@
 mod csv;
 mod duration;
 mod memory;
+mod pcm;
 mod wav;
 pub mod write;
 

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::pcm::{Layout, all_finite};
 use super::{ReadOptions, Source, finite};
 use crate::error::ExposureError;
 
@@ -38,53 +39,6 @@ impl<R> Counting<R> {
         Counting {
             inner,
             taken: Arc::new(AtomicU64::new(0)),
-        }
-    }
-}
-
-/// How samples are laid out in the file's data.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Layout {
-    F32,
-    I16,
-    I24,
-    I32,
-}
-
-impl Layout {
-    fn bytes(self) -> usize {
-        match self {
-            Layout::I16 => 2,
-            Layout::I24 => 3,
-            Layout::F32 | Layout::I32 => 4,
-        }
-    }
-
-    /// The samples of `bytes` (a whole number of samples), as f64.
-    fn decode(self, bytes: &[u8], out: &mut Vec<f64>) {
-        out.clear();
-        match self {
-            Layout::F32 => out.extend(
-                bytes
-                    .chunks_exact(4)
-                    .map(|b| f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
-            ),
-            Layout::I16 => out.extend(
-                bytes
-                    .chunks_exact(2)
-                    .map(|b| f64::from(i16::from_le_bytes([b[0], b[1]]))),
-            ),
-            // Sign-extended from the top byte.
-            Layout::I24 => out.extend(
-                bytes
-                    .chunks_exact(3)
-                    .map(|b| f64::from(i32::from_le_bytes([0, b[0], b[1], b[2]]) >> 8)),
-            ),
-            Layout::I32 => out.extend(
-                bytes
-                    .chunks_exact(4)
-                    .map(|b| f64::from(i32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
-            ),
         }
     }
 }
@@ -311,26 +265,33 @@ impl Source for WavSource {
                     }
                 }
                 let whole = filled / layout.bytes() * layout.bytes();
-                layout.decode(&bytes[..whole], values);
-                // De-interleaved and scaled in plain loops (they vectorise);
-                // the samples are checked afterwards, and only a bad block is
-                // searched for its first bad sample.
+                // Decoded, de-interleaved and scaled in plain loops (they
+                // vectorise; one pass for one channel); the samples are
+                // checked afterwards, and only a bad block is searched for
+                // its first bad sample.
                 let skip = taken;
                 if nch == 1 {
-                    out[0].extend(values.iter().map(|v| v * scale));
+                    let before = out[0].len();
+                    layout.decode_scaled(&bytes[..whole], scale, &mut out[0]);
+                    if !all_finite(&out[0][before..]) {
+                        for (i, &v) in out[0][before..].iter().enumerate() {
+                            finite(v, &channels[0], start + (skip + i) as u64 + 1)?;
+                        }
+                    }
                 } else {
+                    layout.decode(&bytes[..whole], values);
                     for (c, out) in out.iter_mut().enumerate() {
                         let first = (c + nch - skip % nch) % nch;
                         out.extend(values.iter().skip(first).step_by(nch).map(|v| v * scale));
                     }
-                }
-                if out.iter().any(|o| o.iter().any(|v| !v.is_finite())) {
-                    for (i, &v) in values.iter().enumerate() {
-                        let t = skip + i;
-                        finite(v * scale, &channels[t % nch], start + (t / nch) as u64 + 1)?;
+                    if !out.iter().all(|o| all_finite(o)) {
+                        for (i, &v) in values.iter().enumerate() {
+                            let t = skip + i;
+                            finite(v * scale, &channels[t % nch], start + (t / nch) as u64 + 1)?;
+                        }
                     }
                 }
-                taken += values.len();
+                taken += whole / layout.bytes();
             }
             Data::Hound(reader) => {
                 if self.float {

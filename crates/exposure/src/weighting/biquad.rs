@@ -82,7 +82,7 @@ impl Cascade {
 /// a·b + c, fused with `FMA` (only where the processor has it: without,
 /// `mul_add` is a slow library call).
 #[inline(always)]
-fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+pub(super) fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
     if FMA { a.mul_add(b, c) } else { a * b + c }
 }
 

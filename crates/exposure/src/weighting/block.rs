@@ -18,7 +18,7 @@
 //! running the cascade itself on unit states and unit inputs, so the two
 //! forms compute the same linear map and differ by rounding (tests: 10⁻¹²).
 
-use super::biquad::{Cascade, MAX_SECTIONS};
+use super::biquad::{Cascade, MAX_SECTIONS, madd};
 
 /// Samples a block.
 pub const B: usize = 16;
@@ -103,16 +103,17 @@ impl Blocked {
         cascade.run::<FMA>(state, &mut io[whole..]);
     }
 
+    /// One block in place. A plain function (no closure), so that it
+    /// inlines where the cascade runs with target features.
     #[inline(always)]
     fn block<const FMA: bool>(&self, gain: f64, s: &mut [f64; S], io: &mut [f64]) {
-        let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
         let mut v = [0.0; B];
         v.copy_from_slice(io);
         // The inputs' part, off the chain from block to block.
         let mut a = [0.0; R];
         for (col, &x) in self.cols[S..].iter().zip(&v) {
             for r in 0..R {
-                a[r] = madd(col[r], x, a[r]);
+                a[r] = madd::<FMA>(col[r], x, a[r]);
             }
         }
         // The state's part in two sums, so that the chain is five deep.
@@ -124,8 +125,8 @@ impl Blocked {
             .zip(s[..S / 2].iter().zip(&s[S / 2..]))
         {
             for r in 0..R {
-                a[r] = madd(p[r], x, a[r]);
-                b[r] = madd(q[r], y, b[r]);
+                a[r] = madd::<FMA>(p[r], x, a[r]);
+                b[r] = madd::<FMA>(q[r], y, b[r]);
             }
         }
         for r in 0..ROWS {
