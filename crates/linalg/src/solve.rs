@@ -1,13 +1,21 @@
 //! Dense solves by LU with partial pivoting that report a singular matrix.
 //!
-//! Written out rather than faer's `partial_piv_lu`: the matrices here are
-//! small (up to a few tens of rows), where faer's blocked factorisation
-//! spends most of its time allocating (the weighting filters' 8×8 complex
-//! solves, 200 a filter, took 2.3 times as long through it), and faer
-//! reports neither a zero pivot nor an overflow.
+//! Written out for small matrices rather than faer's `partial_piv_lu`:
+//! there faer's blocked factorisation spends most of its time allocating
+//! (the weighting filters' 8×8 complex solves, 200 a filter, took 2.3 times
+//! as long through it), and faer reports neither a zero pivot nor an
+//! overflow. From [`BLOCKED_FROM`] rows faer's blocked factorisation is
+//! used (its matrix products are many times faster than the loops here:
+//! the simulator's set-up of a 1000-coordinate model, with its 2000-state
+//! exponential, spent most of a minute in them), with its pivots checked
+//! for zero and its solution for overflow.
 
+use faer::linalg::solvers::Solve;
 use faer::traits::ComplexField;
 use faer::{Mat, MatRef};
+
+/// Rows from which [`solve`] factors with faer's blocked LU.
+pub const BLOCKED_FROM: usize = 64;
 
 use crate::LinalgError;
 use crate::lu::{back_substitute, eliminate, subtract_multiples};
@@ -35,6 +43,20 @@ pub fn solve<T: ComplexField>(a: MatRef<'_, T>, b: MatRef<'_, T>) -> Result<Mat<
     }
     if !(a.is_all_finite() && b.is_all_finite()) {
         return Err(LinalgError::NotFinite);
+    }
+    if n >= BLOCKED_FROM {
+        let lu = a.partial_piv_lu();
+        let u = lu.U();
+        let zero = <T::Real as ComplexField>::zero_impl();
+        if (0..n).any(|i| T::abs1_impl(&u[(i, i)]) == zero) {
+            return Err(LinalgError::Singular);
+        }
+        let x = lu.solve(b);
+        return if x.is_all_finite() {
+            Ok(x)
+        } else {
+            Err(LinalgError::Singular)
+        };
     }
     // Column-major copies for the kernel.
     let columns = |m: MatRef<'_, T>| {
@@ -163,6 +185,49 @@ mod tests {
                 let r = &ac * &x - &bc;
                 proptest::prop_assert!(r.norm_l2() <= 1e-14 * n as f64 * ac.norm_l2() * x.norm_l2() + 1e-300);
             }
+        }
+    }
+
+    /// From BLOCKED_FROM rows faer's blocked LU: the same solution as the
+    /// loops here (a tridiagonal system whose solution is known: A x = b
+    /// for x_i = i with A = tridiag(−1, 3, −1)), the residual of a random
+    /// system, and a singular matrix refused.
+    #[test]
+    fn large_systems_through_the_blocked_factorisation() {
+        for n in [BLOCKED_FROM - 1, BLOCKED_FROM, 200] {
+            let a = Mat::from_fn(n, n, |i, j| match i.abs_diff(j) {
+                0 => 3.0,
+                1 => -1.0,
+                _ => 0.0,
+            });
+            let want = |i: usize| i as f64;
+            let b = Mat::from_fn(n, 1, |i, _| {
+                3.0 * want(i)
+                    - if i > 0 { want(i - 1) } else { 0.0 }
+                    - if i + 1 < n { want(i + 1) } else { 0.0 }
+            });
+            let x = solve(a.as_ref(), b.as_ref()).unwrap();
+            for i in 0..n {
+                assert!((x[(i, 0)] - want(i)).abs() < 1e-12 * n as f64, "{n}: {i}");
+            }
+            let r = Mat::from_fn(n, n, |i, j| {
+                (((i * 7919 + j * 104_729) % 1000) as f64 / 500.0 - 1.0)
+            });
+            let rhs = Mat::from_fn(n, 3, |i, j| (i + j) as f64);
+            let xr = solve(r.as_ref(), rhs.as_ref()).unwrap();
+            let res = &r * &xr - &rhs;
+            assert!(res.norm_l2() <= 1e-13 * n as f64 * r.norm_l2() * xr.norm_l2());
+            // Two equal rows: singular, whichever path.
+            let mut s = r.clone();
+            for j in 0..n {
+                s[(n - 1, j)] = s[(0, j)];
+            }
+            let singular = solve(s.as_ref(), rhs.as_ref());
+            assert!(
+                matches!(singular, Err(LinalgError::Singular)),
+                "{n}: {:?}",
+                singular.map(|_| ())
+            );
         }
     }
 
