@@ -139,16 +139,17 @@ def main():
         p_pts = 2000 if n <= 200 else (200 if n <= 400 else 20)
         p_times, p_check = peers.case_frf(show, p_pts, 2)
         s_f = statistics.median(p_times) / p_pts
-        # Simulation, the whole process: 1 s and 60 s at 1 kHz of random
-        # base acceleration, the top mass's motion; the difference is the
-        # run, the rest the set-up (modes, the exponential, the modal basis).
+        # Simulation, the whole process: 5 s (longer than the hundred
+        # occupants' slowest period, 2.8 s) and 60 s at 1 kHz of random base
+        # acceleration, one output; 5 s is nearly all set-up (modes, the
+        # exponential, the modal basis).
         sim = [BODYVIB, "simulate", path, "--random", "0.5-20:0.1", "--fs", "1000", "--outputs", "top" if label.startswith("chain") else "seat", "-o", os.path.join(tmp, "sim.csv")]
         r_s = 1 if n >= 700 else 3
-        t_s1 = whole(sim + ["--duration", "1"], r_s)
+        t_s1 = whole(sim + ["--duration", "5"], r_s)
         t_s60 = whole(sim + ["--duration", "60"], r_s)
         rows.append((label, n, t_u, s_u, e_u, t_d, s_d, e_d, t_c, t_f, s_f * pts, t_s1, t_s60))
         print(label, "done", file=sys.stderr)
-    print("| model | undamped modes: bodyvib | scipy `eigh(K, M)` | ratio | damped: bodyvib | numpy `eig(A)` | ratio | `bodyvib check` (whole process) | FRF, 2000 points: bodyvib | numpy `solve` | ratio | `simulate` 60 s at 1 kHz (whole process; of which set-up) |")
+    print("| model | undamped modes: bodyvib | scipy `eigh(K, M)` | ratio | damped: bodyvib | numpy `eig(A)` | ratio | `bodyvib check` (whole process) | FRF, 2000 points: bodyvib | numpy `solve` | ratio | `simulate` 60 s at 1 kHz, whole process (5 s: the set-up and 5 s) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for label, n, t_u, s_u, e_u, t_d, s_d, e_d, t_c, f_b, f_p, t_s1, t_s60 in rows:
         print(f"| {label} | {fmt(t_u)} | {fmt(s_u)} | {s_u / t_u:.2f}× (agree {e_u:.0e}) | {fmt(t_d)} | {fmt(s_d)} | {s_d / t_d:.2f}× (agree {e_d:.0e}) | {fmt(t_c)} | {fmt(f_b)} | {fmt(f_p)} | {f_p / f_b:.0f}× | {fmt(t_s60)} ({fmt(t_s1)}) |")

@@ -211,7 +211,7 @@ mod tests {
                 assert!((x[(i, 0)] - want(i)).abs() < 1e-12 * n as f64, "{n}: {i}");
             }
             let r = Mat::from_fn(n, n, |i, j| {
-                (((i * 7919 + j * 104_729) % 1000) as f64 / 500.0 - 1.0)
+                ((i * 7919 + j * 104_729) % 1000) as f64 / 500.0 - 1.0
             });
             let rhs = Mat::from_fn(n, 3, |i, j| (i + j) as f64);
             let xr = solve(r.as_ref(), rhs.as_ref()).unwrap();

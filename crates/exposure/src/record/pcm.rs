@@ -54,19 +54,17 @@ impl Layout {
     }
 }
 
-/// True when every value is finite: x − x is 0 for a finite x and NaN
-/// otherwise, summed in eight lanes (it vectorises, unlike a search that
-/// stops at the first).
+/// True when every value is finite: the values that are not are counted
+/// in eight lanes (it vectorises, unlike a search that stops at the first).
 pub(super) fn all_finite(x: &[f64]) -> bool {
-    let mut lanes = [0.0f64; 8];
+    let mut lanes = [0u64; 8];
     let mut chunks = x.chunks_exact(8);
     for c in &mut chunks {
         for l in 0..8 {
-            lanes[l] += c[l] - c[l];
+            lanes[l] += u64::from(!c[l].is_finite());
         }
     }
-    let rest: f64 = chunks.remainder().iter().map(|v| v - v).sum();
-    (lanes.iter().sum::<f64>() + rest) == 0.0
+    lanes.iter().sum::<u64>() == 0 && chunks.remainder().iter().all(|v| v.is_finite())
 }
 
 #[cfg(test)]
