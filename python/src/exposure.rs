@@ -116,7 +116,7 @@ pub fn evaluate(
     context: &str,
     tau: f64,
     spectrum: bool,
-    threads: usize,
+    threads: i64,
 ) -> PyResult<String> {
     let axis = axis_of(axis)?;
     let context = context_of(context)?;
@@ -144,16 +144,16 @@ pub fn evaluate(
 /// `--threads`).
 const THREADS_PER_CORE: usize = 4;
 
-/// `threads`, refused when 0 or beyond [`THREADS_PER_CORE`] a core.
-fn threads_arg(threads: usize) -> PyResult<usize> {
+/// `threads`, refused when below 1 or beyond [`THREADS_PER_CORE`] a core.
+fn threads_arg(threads: i64) -> PyResult<usize> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if threads == 0 || threads > THREADS_PER_CORE * cores {
-        return Err(errors::value(format!(
+    match usize::try_from(threads) {
+        Ok(t) if (1..=THREADS_PER_CORE * cores).contains(&t) => Ok(t),
+        _ => Err(errors::value(format!(
             "threads {threads}: give 1 to {} ({THREADS_PER_CORE} per core on this machine's {cores})",
             THREADS_PER_CORE * cores
-        )));
+        ))),
     }
-    Ok(threads)
 }
 
 /// The evaluation of a record file (CSV or WAV) as `bodyvib evaluate
@@ -175,7 +175,7 @@ pub fn evaluate_file(
     weighting: Option<&str>,
     tau: f64,
     spectrum: bool,
-    threads: usize,
+    threads: i64,
 ) -> PyResult<String> {
     let context = context_of(context)?;
     let exposure_s = duration_arg(duration, "duration")?;

@@ -163,3 +163,5 @@ def test_a_long_signal_in_stretches_is_the_one_pass_result():
     np.testing.assert_allclose(two.spectrum["rms"], one.spectrum["rms"], rtol=1e-12)
     with pytest.raises(ValueError, match="threads 0: give 1 to"):
         bodyvib.evaluate(x[:1000], fs, threads=0)
+    with pytest.raises(ValueError, match="threads -1: give 1 to"):
+        bodyvib.evaluate(x[:1000], fs, threads=-1)

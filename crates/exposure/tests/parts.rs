@@ -196,3 +196,31 @@ fn stretches_of_a_wav_file_agree_and_a_bad_sample_is_the_one_pass_error() {
     assert!(message.contains(&format!("{}", N - 1000 + 1)), "{message}");
     assert_eq!(error(3), message);
 }
+
+/// A source already read from goes on from where it is, whatever the
+/// threads: the stretches would read it whole.
+#[test]
+fn a_source_read_from_is_evaluated_from_where_it_is() {
+    let channels = record();
+    let axes = plan_axes(
+        &["x".into(), "y".into(), "z".into()],
+        Context::Health,
+        &AxisChoice::default(),
+    )
+    .unwrap();
+    let samples = |threads: usize| {
+        let mut source = MemorySource::new(FS, channels.clone()).unwrap();
+        let mut skipped = vec![Vec::new(); 3];
+        assert_eq!(source.read(1000, &mut skipped).unwrap(), 1000);
+        let options = EvalOptions {
+            threads,
+            spectrum: false,
+            ..EvalOptions::default()
+        };
+        let r = evaluate(&mut source, &axes, &options, &mut |_, _| {}).unwrap();
+        (r[2].weighted.samples, r[2].weighted.a_w)
+    };
+    let (one, three) = (samples(1), samples(3));
+    assert_eq!(one.0, (N - 1000) as u64);
+    assert_eq!(one, three);
+}

@@ -20,8 +20,9 @@ pub const BLOCKED_FROM: usize = 64;
 use crate::LinalgError;
 use crate::lu::{back_substitute, eliminate, subtract_multiples};
 
-/// X with A X = B, by LU with partial pivoting (rows chosen by |re| + |im|,
-/// as LAPACK's `getrf` does for complex matrices).
+/// X with A X = B, by LU with partial pivoting: below [`BLOCKED_FROM`] rows
+/// by the loops here (rows chosen by |re| + |im|, as LAPACK's `getrf` does
+/// for complex matrices), from it by faer's blocked factorisation.
 ///
 /// # Errors
 /// [`LinalgError::NotSquare`], [`LinalgError::RowMismatch`],

@@ -232,10 +232,12 @@ pub fn thread_count(threads: Option<usize>) -> Result<usize> {
     }
 }
 
-/// The thread pool of `--threads`, as [`thread_count`].
+/// The thread pool of `--threads`, checked as [`thread_count`]; without it,
+/// rayon's default (every core, or `RAYON_NUM_THREADS`).
 pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    thread_count(threads)?;
     Ok(rayon::ThreadPoolBuilder::new()
-        .num_threads(thread_count(threads)?)
+        .num_threads(threads.unwrap_or(0))
         .build()?)
 }
 

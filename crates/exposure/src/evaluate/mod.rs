@@ -242,9 +242,10 @@ pub struct AxisResult {
 }
 
 /// Evaluates `axes` of `source`: in one pass, or in stretches on
-/// [`EvalOptions::threads`] threads (a record read from any sample, long
-/// enough, without a trace). `progress` is called after every block with
-/// the source's progress (done, total), from this thread.
+/// [`EvalOptions::threads`] threads (a record read from any sample, not yet
+/// read from, long enough, without a trace), each by its own reader, which
+/// leaves `source` unread. `progress` is called after every block with the
+/// source's progress (done, total), from this thread.
 ///
 /// # Errors
 /// [`ExposureError::BadTau`] for a τ that is not finite and positive,

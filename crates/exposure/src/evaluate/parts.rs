@@ -179,9 +179,10 @@ fn run(
 
 /// The evaluation of `axes` of `source` in stretches on
 /// [`EvalOptions::threads`] threads, or `None` when the record is to be
-/// read in one pass: it cannot be read from any sample, is too short, keeps
-/// a trace, or a stretch met anything (an error, an overflow) that the one
-/// pass reports.
+/// read in one pass: it cannot be read from any sample, has been read from
+/// already, is too short, keeps a trace, or a stretch met anything (an
+/// error, an overflow) that the one pass reports. `source` itself is not
+/// read.
 pub(super) fn evaluate_parts(
     source: &dyn Source,
     axes: &[AxisSpec],
@@ -189,6 +190,11 @@ pub(super) fn evaluate_parts(
     progress: &mut dyn FnMut(u64, Option<u64>),
 ) -> Option<Vec<AxisResult>> {
     let (n, fs) = (source.total_samples()?, source.fs_hz());
+    // Stretches read the whole record: a source already read from is left
+    // to the one pass, which goes on from where it is.
+    if source.progress().0 != 0 {
+        return None;
+    }
     if !(options.tau_s.is_finite() && options.tau_s > 0.0 && options.tau_s * fs <= 1e8) {
         return None;
     }

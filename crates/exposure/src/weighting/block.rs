@@ -172,7 +172,13 @@ mod tests {
         };
         for w in Weighting::ALL {
             let f2 = w.parameters().f2;
-            for fs in [2.0 * f2, 10.0 * f2, 200.0 * f2] {
+            // Wf at 1 kHz, 1600·f2, is the farthest oversampled of the usual uses.
+            let far = if w == Weighting::Wf {
+                1000.0
+            } else {
+                200.0 * f2
+            };
+            for fs in [2.0 * f2, 10.0 * f2, 200.0 * f2, far] {
                 let c = cascade(w, fs);
                 let blocked = Blocked::new(&c);
                 let mut one = x.clone();
