@@ -140,18 +140,14 @@ pub fn evaluate(
     json(&r)
 }
 
-/// The most threads an evaluation starts, per core (as the command line's
-/// `--threads`).
-const THREADS_PER_CORE: usize = 4;
-
-/// `threads`, refused when below 1 or beyond [`THREADS_PER_CORE`] a core.
+/// `threads`, refused when below 1 or beyond the limit `sweep` has.
 fn threads_arg(threads: i64) -> PyResult<usize> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let (cores, most) = crate::sweep::thread_limit();
     match usize::try_from(threads) {
-        Ok(t) if (1..=THREADS_PER_CORE * cores).contains(&t) => Ok(t),
+        Ok(t) if (1..=most).contains(&t) => Ok(t),
         _ => Err(errors::value(format!(
-            "threads {threads}: give 1 to {} ({THREADS_PER_CORE} per core on this machine's {cores})",
-            THREADS_PER_CORE * cores
+            "threads {threads}: give 1 to {most} ({} per core on this machine's {cores})",
+            crate::sweep::THREADS_PER_CORE
         ))),
     }
 }

@@ -156,16 +156,25 @@ pub fn sweep<'py>(
     PyTuple::new(py, [out.into_any(), bands])
 }
 
-/// A thread pool of `threads` threads (default: every core), at most 4 a
-/// core.
-pub(crate) fn pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
+/// The most threads a call starts, per core (as the command line's
+/// `--threads`).
+pub(crate) const THREADS_PER_CORE: usize = 4;
+
+/// This machine's cores, and the most threads a call may ask for.
+pub(crate) fn thread_limit() -> (usize, usize) {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    (cores, THREADS_PER_CORE * cores)
+}
+
+/// A thread pool of `threads` threads (default: every core), at most
+/// [`THREADS_PER_CORE`] a core.
+pub(crate) fn pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
+    let (cores, most) = thread_limit();
     if let Some(t) = threads
-        && (t == 0 || t > 4 * cores)
+        && (t == 0 || t > most)
     {
         return Err(errors::value(format!(
-            "threads: give 1 to {} (4 per core on this machine's {cores})",
-            4 * cores
+            "threads: give 1 to {most} ({THREADS_PER_CORE} per core on this machine's {cores})"
         )));
     }
     rayon::ThreadPoolBuilder::new()
