@@ -3,7 +3,8 @@
 
 use crate::expr::LinearForm;
 use crate::model::{Field, Model, ModelError, ModelErrorKind, OutputTarget, ParameterValues};
-use crate::system::{Blocks, OutputMap, System};
+use crate::system::{Blocks, OutputMap, SparseSystem, System};
+use crate::terms::{SparseBlocks, Terms};
 
 mod compose;
 mod nonlinear;
@@ -27,15 +28,94 @@ impl Model {
     /// # Errors
     /// As [`Model::assemble`].
     pub fn assemble_with(&self, values: &ParameterValues) -> Result<System, ModelError> {
-        let sys = self.assemble_raw(values)?;
+        let count = self.composite_size().0;
+        if count > crate::model::attach::MAX_COORDINATES {
+            return Err(ModelError::new(
+                &self.origin,
+                ModelErrorKind::TooLargeForDense {
+                    count,
+                    limit: crate::model::attach::MAX_COORDINATES,
+                },
+            ));
+        }
+        let sys = self.assemble_raw::<Blocks>(values)?;
         self.check_mass(&sys)?;
+        Ok(sys)
+    }
+
+    /// Assembles M, C, K and the input terms as triplets, for a model too
+    /// large for dense matrices: its lowest modes are found by
+    /// [`crate::modal::lowest::lowest_modes`]. The terms are exactly those
+    /// of [`Model::assemble`].
+    ///
+    /// # Errors
+    /// As [`Model::assemble`], except that a mass matrix that is singular
+    /// without a coordinate lacking inertia is found by the analysis
+    /// (its factorisation), not here; and
+    /// [`ModelErrorKind::TooManyCoordinates`] beyond
+    /// [`MAX_SPARSE_COORDINATES`](crate::model::attach::MAX_SPARSE_COORDINATES),
+    /// [`ModelErrorKind::TooManyTerms`] beyond
+    /// [`MAX_SPARSE_ENTRIES`](crate::terms::MAX_SPARSE_ENTRIES).
+    ///
+    /// # Examples
+    /// ```
+    /// let model = bodyvib_core::presets::load("seated7")?;
+    /// let sparse = model.assemble_sparse()?;
+    /// assert_eq!(sparse.n(), model.assemble()?.n());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn assemble_sparse(&self) -> Result<SparseSystem, ModelError> {
+        self.assemble_sparse_with(&self.parameter_values()?)
+    }
+
+    /// [`Model::assemble_sparse`] with given parameter values.
+    ///
+    /// # Errors
+    /// As [`Model::assemble_sparse`].
+    pub fn assemble_sparse_with(
+        &self,
+        values: &ParameterValues,
+    ) -> Result<SparseSystem, ModelError> {
+        let count = self.composite_size().0;
+        let limit = crate::model::attach::MAX_SPARSE_COORDINATES;
+        if count > limit {
+            return Err(ModelError::new(
+                &self.origin,
+                ModelErrorKind::TooManyCoordinates { count, limit },
+            ));
+        }
+        let sys = self.assemble_raw::<SparseBlocks>(values)?;
+        if [&sys.mass, &sys.damping, &sys.stiffness]
+            .iter()
+            .any(|b| b.overflowed())
+        {
+            return Err(ModelError::new(
+                &self.origin,
+                ModelErrorKind::TooManyTerms {
+                    limit: crate::terms::MAX_SPARSE_ENTRIES,
+                },
+            ));
+        }
+        let mut inertia = vec![false; sys.n()];
+        for (i, _, _) in sys.mass.coordinate_entries() {
+            inertia[i] = true;
+        }
+        if let Some(i) = inertia.iter().position(|&has| !has) {
+            return Err(self.coordinate_error(
+                i,
+                ModelErrorKind::NoInertia(sys.coordinates[i].name.clone()),
+            ));
+        }
         Ok(sys)
     }
 
     /// Own entries and attachments, without the mass-matrix check (an
     /// attached model may get its mass only from its host, or the reverse).
-    pub(crate) fn assemble_raw(&self, values: &ParameterValues) -> Result<System, ModelError> {
-        let own = self.assemble_own(values)?;
+    pub(crate) fn assemble_raw<B: Terms>(
+        &self,
+        values: &ParameterValues,
+    ) -> Result<System<B>, ModelError> {
+        let own = self.assemble_own::<B>(values)?;
         if self.attachments.is_empty() {
             Ok(own)
         } else {
@@ -44,7 +124,7 @@ impl Model {
     }
 
     /// The system of this model's own entries.
-    fn assemble_own(&self, values: &ParameterValues) -> Result<System, ModelError> {
+    fn assemble_own<B: Terms>(&self, values: &ParameterValues) -> Result<System<B>, ModelError> {
         // The composite's variables: entries may act on attached coordinates.
         let n = self.composite_size().0;
         let m = self.composite_size().1;
@@ -92,15 +172,15 @@ impl Model {
                 Err(self.field_error(field, 0, kind))
             }
         };
-        let mut mass = Blocks::zeros(n, m);
+        let mut mass = B::zeros(n, m);
         for inertia in &self.inertias {
             let v = constant(&inertia.value, "mass (or rotary inertia)")?;
             let w = motion(&inertia.motion)?.coeffs;
             finite(&inertia.value, v, &w)?;
             mass.add_square(v, &w);
         }
-        let mut damping = Blocks::zeros(n, m);
-        let mut stiffness = Blocks::zeros(n, m);
+        let mut damping = B::zeros(n, m);
+        let mut stiffness = B::zeros(n, m);
         for e in &self.elements {
             let s = motion(&e.stretch)?;
             if let Some(k) = &e.stiffness {

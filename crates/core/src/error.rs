@@ -41,6 +41,25 @@ pub enum AnalysisError {
     /// built by hand, not by `assemble`).
     #[error("the system's matrices have inconsistent sizes for {0}")]
     InconsistentSizes(&'static str),
+    /// A count of lowest modes that is zero or more than there are.
+    #[error("asked for {count} of the lowest modes: give 1 to {available}")]
+    BadModeCount {
+        /// The count asked for.
+        count: usize,
+        /// The most that can be found (the coordinates, at most
+        /// [`crate::modal::lowest::MAX_LOWEST`]).
+        available: usize,
+    },
+    /// Work whose memory would pass a stated limit.
+    #[error("{what} would hold {values} values, more than the {limit} allowed")]
+    TooLarge {
+        /// What would be allocated.
+        what: &'static str,
+        /// Values it would hold.
+        values: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// The eigen-solver did not converge.
     #[error("the eigenvalue solver did not converge for {0}")]
     NoConvergence(&'static str),

@@ -45,6 +45,7 @@ pub mod sensitivity;
 pub mod sim;
 pub mod sweep;
 pub mod system;
+pub mod terms;
 pub mod units;
 
 pub use error::{AnalysisError, GridError};

@@ -92,41 +92,14 @@ impl Blocks {
             uu: Mat::zeros(m, m),
         }
     }
-
-    /// Adds `weight·w wᵀ` where `w = [a; b]` over coordinates then inputs.
-    pub(crate) fn add_square(&mut self, weight: f64, w: &[f64]) {
-        // Only the motions in w: an element's cost is its own size squared,
-        // not the model's.
-        let nonzero: Vec<(usize, f64)> = w
-            .iter()
-            .copied()
-            .enumerate()
-            .filter(|&(_, c)| c != 0.0)
-            .collect();
-        for &(i, wi) in &nonzero {
-            for &(j, wj) in &nonzero {
-                // wi·wj first: exactly symmetric (products commute, chains do not).
-                self.add(i, j, weight * (wi * wj));
-            }
-        }
-    }
-
-    /// Adds `v` at variables (i, j), numbered coordinates then inputs; the
-    /// input–coordinate entries are the transpose of `qu` and not kept.
-    pub(crate) fn add(&mut self, i: usize, j: usize, v: f64) {
-        let n = self.qq.nrows();
-        match (i < n, j < n) {
-            (true, true) => self.qq[(i, j)] += v,
-            (true, false) => self.qu[(i, j - n)] += v,
-            (false, false) => self.uu[(i - n, j - n)] += v,
-            (false, true) => {}
-        }
-    }
 }
 
 /// A linear model ready for analysis. All quantities SI.
+///
+/// The terms are dense [`Blocks`] unless the model was assembled sparse
+/// ([`SparseSystem`], for the lowest modes of a large model).
 #[derive(Debug, Clone)]
-pub struct System {
+pub struct System<B = Blocks> {
     /// Model name (from `[model] name`, or the file name).
     pub name: String,
     /// Generalized coordinates.
@@ -136,17 +109,20 @@ pub struct System {
     /// Named outputs.
     pub outputs: Vec<OutputMap>,
     /// Inertia terms: M = `mass.qq` (kg, kg·m²…).
-    pub mass: Blocks,
+    pub mass: B,
     /// Damping terms: C = `damping.qq` (N·s/m, N·m·s/rad…).
-    pub damping: Blocks,
+    pub damping: B,
     /// Stiffness terms: K = `stiffness.qq` (N/m, N·m/rad…).
-    pub stiffness: Blocks,
+    pub stiffness: B,
     /// Elements that are not linear (end-stops, friction, tabled dampers):
     /// for the time domain only. M, C and K are the rest of the model.
     pub nonlinear: Vec<crate::nonlinear::NonlinearElement>,
 }
 
-impl System {
+/// A system whose terms are kept as triplets: see [`crate::terms`].
+pub type SparseSystem = System<crate::terms::SparseBlocks>;
+
+impl<B> System<B> {
     /// Number of coordinates.
     pub fn n(&self) -> usize {
         self.coordinates.len()
@@ -164,7 +140,7 @@ impl System {
     /// them, when it has: a frequency-domain analysis of such a model is
     /// refused rather than made of its linear part unasked (see
     /// [`System::linear_part`]).
-    pub fn require_linear(&self) -> Result<&System, crate::AnalysisError> {
+    pub fn require_linear(&self) -> Result<&Self, crate::AnalysisError> {
         if self.nonlinear.is_empty() {
             Ok(self)
         } else {
@@ -179,6 +155,9 @@ impl System {
         }
     }
 
+}
+
+impl System {
     /// The system without its nonlinear elements: end-stops never reached,
     /// no friction, no tabled damper — the small-motion behaviour of a seat
     /// whose friction has broken away and whose stops are open.

@@ -10,14 +10,15 @@
 use crate::model::{Attachment, Model, ModelError, ModelErrorKind, ParameterValues};
 use crate::nonlinear::NonlinearElement;
 use crate::system::{Coordinate, Input, OutputMap, System};
+use crate::terms::Terms;
 
 impl Model {
     /// The composite of `host` (this model's own system) and its attachments.
-    pub(super) fn compose(
+    pub(super) fn compose<B: Terms>(
         &self,
-        host: System,
+        host: System<B>,
         values: &ParameterValues,
-    ) -> Result<System, ModelError> {
+    ) -> Result<System<B>, ModelError> {
         let mut subs = Vec::with_capacity(self.attachments.len());
         for a in &self.attachments {
             let set = self.attached_parameters(a, values)?;
@@ -27,7 +28,7 @@ impl Model {
                 .map_err(|e| self.wrap(e))?;
             subs.push(
                 a.model
-                    .assemble_raw(&sub_values)
+                    .assemble_raw::<B>(&sub_values)
                     .map_err(|e| self.wrap(e))?,
             );
         }
@@ -146,27 +147,19 @@ impl Model {
             }
             let mu = a.scale;
             for (b, sb) in blocks.iter_mut().zip([&s.mass, &s.damping, &s.stiffness]) {
-                let entry = |i: usize, j: usize| match (i < ns, j < ns) {
-                    (true, true) => sb.qq[(i, j)],
-                    (true, false) => sb.qu[(i, j - ns)],
-                    (false, true) => sb.qu[(j, i - ns)],
-                    (false, false) => sb.uu[(i - ns, j - ns)],
-                };
                 // Jᵀ (μ𝕄) J, entry by entry of 𝕄.
-                for (r, row_r) in jmap.iter().enumerate() {
-                    for (c, row_c) in jmap.iter().enumerate() {
-                        let f = mu * entry(r, c);
-                        if f == 0.0 {
-                            continue;
-                        }
-                        for &(i, ji) in row_r {
-                            for &(j, jj) in row_c {
-                                // ji·jj first: (i, j) and (j, i) alike.
-                                b.add(i, j, f * (ji * jj));
-                            }
+                sb.for_each_entry(|r, c, v| {
+                    let f = mu * v;
+                    if f == 0.0 {
+                        return;
+                    }
+                    for &(i, ji) in &jmap[r] {
+                        for &(j, jj) in &jmap[c] {
+                            // ji·jj first: (i, j) and (j, i) alike.
+                            b.add(i, j, f * (ji * jj));
                         }
                     }
-                }
+                });
             }
             // A gain row over the attached model's variables, mapped.
             let mapped = |q: &[f64], u: &[f64]| {
@@ -201,15 +194,7 @@ impl Model {
         }
         // Exactly symmetric again after the products.
         for b in &mut blocks {
-            for x in [&mut b.qq, &mut b.uu] {
-                for i in 0..x.nrows() {
-                    for j in 0..i {
-                        let v = 0.5 * (x[(i, j)] + x[(j, i)]);
-                        x[(i, j)] = v;
-                        x[(j, i)] = v;
-                    }
-                }
-            }
+            b.symmetrise();
         }
         let [mass, damping, stiffness] = blocks;
         Ok(System {

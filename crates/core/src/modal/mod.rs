@@ -2,7 +2,10 @@
 //! the state-space form).
 
 mod damped;
+mod lanczos;
+pub mod lowest;
 mod passive;
+mod pencil;
 mod products;
 mod report;
 pub(crate) mod state;
@@ -12,5 +15,7 @@ pub use damped::{DampedMode, DampedModes, damped_modes};
 pub use passive::{Passivity, passivity};
 pub use report::{ModalReport, NamedMode};
 pub use state::{Solver, StateEigen, state_eigen, state_matrix};
+pub use lowest::{LowestModes, lowest_modes};
+pub use pencil::MAX_FACTOR_VALUES;
 pub use undamped::{Mode, ModeKind, Modes, undamped_modes};
 pub(crate) use undamped::{classify, frobenius, mass_factor};

@@ -28,6 +28,12 @@ pub const MAX_ATTACH_DEPTH: usize = 32;
 /// the damped modes): at this size those are 200 MB and 800 MB.
 pub const MAX_COORDINATES: usize = 5000;
 
+/// The most coordinates a model assembled sparse may have
+/// ([`crate::model::Model::assemble_sparse`]): its memory grows with its
+/// terms and n, not n², and the lowest-modes analysis keeps at most
+/// [`crate::modal::lowest::MAX_BASIS_VALUES`] basis values.
+pub const MAX_SPARSE_COORDINATES: usize = 200_000;
+
 /// One attached model's text and the origin that names it in messages (and
 /// that its own attachments are relative to).
 #[derive(Debug, Clone, PartialEq, Eq)]

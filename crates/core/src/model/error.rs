@@ -66,6 +66,25 @@ pub enum ModelErrorKind {
         /// The limit.
         limit: usize,
     },
+    /// More coordinates than the dense analyses take
+    /// ([`super::attach::MAX_COORDINATES`]).
+    #[error(
+        "the model has {count} coordinates, more than the {limit} the dense analyses take; \
+         find its lowest modes sparse (`modes --lowest N`, `Model::assemble_sparse`)"
+    )]
+    TooLargeForDense {
+        /// Coordinates of the model with its attachments.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// More triplets for one kind of term than
+    /// [`crate::terms::MAX_SPARSE_ENTRIES`].
+    #[error("the model's terms need more than {limit} entries for one matrix")]
+    TooManyTerms {
+        /// The limit.
+        limit: usize,
+    },
     /// An attached model's input that does not exist.
     #[error("the attached model has no input `{name}` (inputs: {})", .available.join(", "))]
     UnknownAttachedInput {

@@ -277,11 +277,11 @@ impl Model {
 impl Model {
     /// Adds the bodies' inertias, the joints' springs and dampers and the
     /// geometric stiffness of gravity to [mass, damping, stiffness].
-    pub(crate) fn add_bodies(
+    pub(crate) fn add_bodies<B: crate::terms::Terms>(
         &self,
         map: &BodyMap,
         _values: &ParameterValues,
-        blocks: [&mut crate::system::Blocks; 3],
+        blocks: [&mut B; 3],
     ) -> Result<(), ModelError> {
         let Some(part) = &self.body_part else {
             return Ok(());

@@ -1,0 +1,181 @@
+//! Shift-invert Lanczos for the eigenvalues of K x = λ M x nearest above a
+//! shift σ below them: the largest θ of T = (K − σM)⁻¹ M, which is
+//! self-adjoint in the M inner product, with λ = σ + 1/θ (Ericsson and
+//! Ruhe 1980; Grimes, Lewis and Simon 1994).
+//!
+//! The basis is kept and reorthogonalised in full, twice a step (classical
+//! Gram–Schmidt in the M inner product), so no spurious copies appear. The
+//! vectors `locked` are projected out of every step: a second run then
+//! finds the other copy of a repeated eigenvalue, which one Krylov space
+//! cannot hold.
+
+use faer::{Mat, Side};
+
+use super::pencil::{Factor, Symmetric};
+use crate::error::AnalysisError;
+
+/// A converged pair: λ (rad²/s²) and its M-normalised vector.
+#[derive(Debug, Clone)]
+pub(crate) struct Pair {
+    pub lambda: f64,
+    pub x: Vec<f64>,
+}
+
+/// What one run found.
+pub(crate) struct Run {
+    /// Converged pairs among the `wanted` largest θ, in descending θ.
+    pub pairs: Vec<Pair>,
+    /// Steps taken.
+    pub steps: usize,
+    /// σ + 1/θ for the largest Ritz value at the last check, converged or
+    /// not (an upper bound of the lowest eigenvalue outside `locked`).
+    pub estimate: Option<f64>,
+}
+
+/// Relative accuracy of θ, |β yₘ| ≤ TOL·θ, at which a Ritz pair counts as
+/// converged.
+const TOL: f64 = 1e-11;
+
+/// How often (in steps) the Ritz values are computed.
+const CHECK_EVERY: usize = 8;
+
+/// Runs at most `max_steps` steps from a start vector made of `seed`,
+/// M-orthogonal to `locked`, until the `wanted` largest θ have converged.
+pub(crate) fn run(
+    factor: &mut Factor<'_>,
+    m: &Symmetric,
+    sigma: f64,
+    locked: &[Pair],
+    wanted: usize,
+    max_steps: usize,
+    seed: u64,
+) -> Result<Run, AnalysisError> {
+    let n = m.n();
+    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(max_steps + 1);
+    let (mut alpha, mut beta) = (Vec::with_capacity(max_steps), Vec::with_capacity(max_steps));
+    let mut mw = vec![0.0; n];
+    let mut w = start(n, seed);
+    orthogonalise(&mut w, &mut mw, m, locked.iter().map(|p| p.x.as_slice()));
+    let Some(q) = normalised(&w, &mut mw, m) else {
+        return Ok(Run {
+            pairs: Vec::new(),
+            steps: 0,
+            estimate: None,
+        });
+    };
+    basis.push(q);
+    loop {
+        let j = basis.len() - 1;
+        // w = T q_j = (K − σM)⁻¹ M q_j
+        m.times(&basis[j], &mut w);
+        factor.solve_in_place(&mut w);
+        if w.iter().any(|v| !v.is_finite()) {
+            return Err(AnalysisError::NotFinite("the lowest modes"));
+        }
+        m.times(&w, &mut mw);
+        alpha.push(dot(&basis[j], &mw));
+        orthogonalise(&mut w, &mut mw, m, locked.iter().map(|p| p.x.as_slice()));
+        orthogonalise(&mut w, &mut mw, m, basis.iter().map(Vec::as_slice));
+        m.times(&w, &mut mw);
+        let b = dot(&w, &mw).max(0.0).sqrt();
+        let steps = j + 1;
+        // An invariant subspace (b tiny next to α) makes every Ritz pair exact.
+        let invariant = !(b > 1e-13 * alpha.iter().fold(0.0f64, |s, a| s.max(a.abs())));
+        if invariant || steps >= max_steps || steps % CHECK_EVERY == 0 {
+            let (theta, y) = ritz(&alpha, &beta)?;
+            let residual = |r: usize| if invariant { 0.0 } else { (b * y[(steps - 1, r)]).abs() };
+            // θ descending: the largest first.
+            let top = wanted.min(steps);
+            let converged = (0..top).all(|r| residual(r) <= TOL * theta[r].abs());
+            if converged || invariant || steps >= max_steps {
+                let pairs = (0..top)
+                    .filter(|&r| residual(r) <= TOL * theta[r].abs() && theta[r] > 0.0)
+                    .map(|r| Pair {
+                        lambda: sigma + 1.0 / theta[r],
+                        x: combine(&basis, y.col(r).iter().copied()),
+                    })
+                    .collect();
+                let estimate = (theta[0] > 0.0).then(|| sigma + 1.0 / theta[0]);
+                return Ok(Run {
+                    pairs,
+                    steps,
+                    estimate,
+                });
+            }
+        }
+        beta.push(b);
+        let inv = 1.0 / b;
+        basis.push(w.iter().map(|v| v * inv).collect());
+    }
+}
+
+/// The eigenvalues of the tridiagonal matrix (α on the diagonal, β beside),
+/// descending, and their vectors as columns.
+fn ritz(alpha: &[f64], beta: &[f64]) -> Result<(Vec<f64>, Mat<f64>), AnalysisError> {
+    let k = alpha.len();
+    let t = Mat::from_fn(k, k, |i, j| match i.abs_diff(j) {
+        0 => alpha[i],
+        1 => beta[i.min(j)],
+        _ => 0.0,
+    });
+    let evd = t
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| AnalysisError::NoConvergence("the lowest modes (Ritz values)"))?;
+    // faer gives them ascending.
+    let order: Vec<usize> = (0..k).rev().collect();
+    let theta = order.iter().map(|&r| evd.S()[r]).collect();
+    let y = Mat::from_fn(k, k, |i, c| evd.U()[(i, order[c])]);
+    Ok((theta, y))
+}
+
+/// w ← w − Σ ⟨w, v⟩_M v over `vs`, twice ("twice is enough": Giraud et al.
+/// 2005); `mw` is scratch.
+fn orthogonalise<'a>(
+    w: &mut [f64],
+    mw: &mut [f64],
+    m: &Symmetric,
+    vs: impl Iterator<Item = &'a [f64]> + Clone,
+) {
+    for _ in 0..2 {
+        m.times(w, mw);
+        let h: Vec<f64> = vs.clone().map(|v| dot(v, mw)).collect();
+        for (v, h) in vs.clone().zip(h) {
+            w.iter_mut().zip(v).for_each(|(a, b)| *a -= h * b);
+        }
+    }
+}
+
+/// w / ‖w‖_M, or `None` when w is (numerically) zero.
+fn normalised(w: &[f64], mw: &mut [f64], m: &Symmetric) -> Option<Vec<f64>> {
+    m.times(w, mw);
+    let norm = dot(w, mw).max(0.0).sqrt();
+    (norm > 0.0 && norm.is_finite()).then(|| w.iter().map(|v| v / norm).collect())
+}
+
+/// Σ yᵢ qᵢ.
+fn combine(basis: &[Vec<f64>], y: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut x = vec![0.0; basis[0].len()];
+    for (q, c) in basis.iter().zip(y) {
+        x.iter_mut().zip(q).for_each(|(a, b)| *a += c * b);
+    }
+    x
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// A start vector with every component present, the same for a seed on
+/// every machine (a linear congruential sequence; Knuth's MMIX constants).
+fn start(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    (0..n)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            // 53 random bits in [0, 1), centred: −½ to ½.
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        })
+        .collect()
+}

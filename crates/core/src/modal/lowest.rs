@@ -1,0 +1,303 @@
+//! The lowest undamped modes of a large model assembled sparse
+//! ([`Model::assemble_sparse`](crate::Model::assemble_sparse)): shift-invert
+//! Lanczos on K x = ω² M x without an n × n matrix.
+//!
+//! 1. The shift σ starts below every eigenvalue (K − σM positive definite,
+//!    which its Cholesky factor proves), and a short pilot run moves it up
+//!    to just below the lowest, so that the wanted θ = 1/(λ − σ) stand
+//!    apart.
+//! 2. Runs of [`super::lanczos`] lock converged pairs until `count` + 2 are
+//!    held; each later run is M-orthogonal to the locked vectors, so a
+//!    repeated eigenvalue's other copies are found.
+//! 3. Sylvester's law of inertia checks that none is missing: the number of
+//!    negative pivots of K − cM, for a point c between the last mode
+//!    returned and the next, equals the number of modes found below c.
+//!    More runs follow if it is larger.
+//!
+//! Each mode's residual ‖K x − ω² M x‖ / ((‖K‖ + |ω²|‖M‖)‖x‖) is checked
+//! as the dense [`undamped_modes`](super::undamped_modes) checks its own.
+
+use super::lanczos::{self, Pair};
+use super::pencil::{Pattern, Symmetric};
+use super::undamped::{Mode, ModeKind, classify};
+use crate::error::AnalysisError;
+use crate::system::SparseSystem;
+
+/// The most basis values the Lanczos runs keep at once (2^27, 1 GiB):
+/// steps × coordinates.
+pub const MAX_BASIS_VALUES: usize = 1 << 27;
+
+/// The most modes one call finds.
+pub const MAX_LOWEST: usize = 1000;
+
+/// The lowest undamped modes of a sparse model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LowestModes {
+    /// The modes, ascending in ω²; effective masses as in
+    /// [`Mode::effective_mass`], `None` for a rigid-body mode.
+    pub modes: Vec<Mode>,
+    /// Largest relative residual, as [`super::Modes::residual`] (Frobenius
+    /// norms of K and M).
+    pub residual: f64,
+    /// The shift σ the Lanczos runs used (rad²/s²).
+    pub shift: f64,
+    /// The point c (rad²/s²) below which Sylvester's inertia counted the
+    /// eigenvalues; it lies above the last mode returned.
+    pub checked_below: f64,
+    /// Eigenvalues below [`LowestModes::checked_below`] by that count: every
+    /// one of them was found.
+    pub count_below: usize,
+    /// Lanczos steps taken in all runs.
+    pub steps: usize,
+}
+
+/// The `count` lowest undamped modes of `sys`.
+///
+/// # Errors
+/// [`AnalysisError::BadModeCount`] for a count of 0, above the model's
+/// coordinates or above [`MAX_LOWEST`];
+/// [`AnalysisError::MassNotPositiveDefinite`];
+/// [`AnalysisError::TooLarge`] when the factor of K − σM or the basis would
+/// pass [`super::pencil::MAX_FACTOR_VALUES`] or [`MAX_BASIS_VALUES`];
+/// [`AnalysisError::NoConvergence`] when the runs do not find the modes the
+/// inertia counts; [`AnalysisError::Inaccurate`] and
+/// [`AnalysisError::NotFinite`] as for the dense modes;
+/// [`AnalysisError::Nonlinear`] for a model with nonlinear elements.
+///
+/// # Examples
+/// ```
+/// use bodyvib_core::modal::lowest::lowest_modes;
+/// let model = bodyvib_core::presets::load("seated7")?;
+/// let lowest = lowest_modes(&model.assemble_sparse()?, 3)?;
+/// let all = model.assemble()?.undamped_modes()?;
+/// for (a, b) in lowest.modes.iter().zip(&all.modes) {
+///     assert!((a.frequency_hz / b.frequency_hz - 1.0).abs() < 1e-9);
+/// }
+/// assert!(lowest.count_below >= 3);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn lowest_modes(sys: &SparseSystem, count: usize) -> Result<LowestModes, AnalysisError> {
+    sys.require_linear()?;
+    let n = sys.n();
+    if count == 0 || count > n || count > MAX_LOWEST {
+        return Err(AnalysisError::BadModeCount {
+            count,
+            available: n.min(MAX_LOWEST),
+        });
+    }
+    let mm = Symmetric::of(&sys.mass)?;
+    let kk = Symmetric::of(&sys.stiffness)?;
+    let pattern = Pattern::of(&kk, &mm)?;
+    // M = M − 0·K: the same pattern, and proof that M is positive definite.
+    if pattern.cholesky(&mm, &kk, 0.0)?.is_none() {
+        return Err(AnalysisError::MassNotPositiveDefinite);
+    }
+    // max Kᵢᵢ/Mᵢᵢ, a Rayleigh quotient: no more than the largest ω².
+    let scale = kk
+        .diagonal()
+        .iter()
+        .zip(mm.diagonal())
+        .map(|(k, m)| k / m)
+        .fold(0.0f64, f64::max);
+    let scale = if scale > 0.0 && scale.is_finite() { scale } else { 1.0 };
+    let (sigma, mut steps) = shift(&pattern, &kk, &mm, scale)?;
+    let Some(mut factor) = pattern.cholesky(&kk, &mm, sigma)? else {
+        return Err(AnalysisError::NoConvergence("the lowest modes (shift)"));
+    };
+
+    let mut locked: Vec<Pair> = Vec::new();
+    let mut wanted = (count + 2).min(n);
+    // A run finds one copy of each repeated eigenvalue at least: enough
+    // rounds for the most copies there can be among the wanted.
+    for round in 0..(wanted as u64 + 12) {
+        if locked.len() < wanted {
+            let need = wanted - locked.len();
+            let max_steps = (4 * need).max(2 * need + 40).min(n - locked.len());
+            if max_steps.saturating_add(locked.len()).saturating_mul(n) > MAX_BASIS_VALUES {
+                return Err(AnalysisError::TooLarge {
+                    what: "the Lanczos basis",
+                    values: (max_steps + locked.len()).saturating_mul(n),
+                    limit: MAX_BASIS_VALUES,
+                });
+            }
+            let run = lanczos::run(&mut factor, &mm, sigma, &locked, need, max_steps, round + 2)?;
+            steps += run.steps;
+            if run.pairs.is_empty() {
+                return Err(AnalysisError::NoConvergence("the lowest modes"));
+            }
+            locked.extend(run.pairs);
+            continue;
+        }
+        locked.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
+        let (cut, below) = cut(&locked, count, scale);
+        let Some(counted) = count_near(&pattern, &kk, &mm, cut, scale)? else {
+            return Err(AnalysisError::NoConvergence("the count of the lowest modes"));
+        };
+        if counted == below {
+            return modes(sys, &kk, &mm, locked, count, scale, sigma, cut, counted, steps);
+        }
+        if counted < below || wanted >= n {
+            return Err(AnalysisError::NoConvergence("the lowest modes (the count disagrees)"));
+        }
+        // Missed: as many more as the inertia says.
+        wanted = (wanted + counted - below).min(n);
+    }
+    Err(AnalysisError::NoConvergence("the lowest modes"))
+}
+
+/// A shift just below the lowest eigenvalue, and the pilot's steps.
+fn shift(
+    pattern: &Pattern,
+    kk: &Symmetric,
+    mm: &Symmetric,
+    scale: f64,
+) -> Result<(f64, usize), AnalysisError> {
+    // Below zero (rigid-body modes), and further down past unstable ones.
+    let mut sigma0 = -1e-6 * scale;
+    let mut factor = None;
+    for _ in 0..40 {
+        if let Some(f) = pattern.cholesky(kk, mm, sigma0)? {
+            factor = Some(f);
+            break;
+        }
+        sigma0 *= 10.0;
+    }
+    let Some(mut factor) = factor else {
+        return Err(AnalysisError::NoConvergence("the lowest modes (no shift below them)"));
+    };
+    let n = mm.n();
+    let pilot = lanczos::run(&mut factor, mm, sigma0, &[], 1, n.min(24), 1)?;
+    let Some(estimate) = pilot.estimate else {
+        return Ok((sigma0, pilot.steps));
+    };
+    // The Ritz value is above the lowest eigenvalue; back off until K − σM
+    // is positive definite.
+    let mut sigma = sigma0 + 0.9 * (estimate - sigma0);
+    for _ in 0..8 {
+        if pattern.cholesky(kk, mm, sigma)?.is_some() {
+            return Ok((sigma, pilot.steps));
+        }
+        sigma = sigma0 + 0.5 * (sigma - sigma0);
+    }
+    Ok((sigma0, pilot.steps))
+}
+
+/// A point between the `count`-th eigenvalue found and the next distinct
+/// one, and how many found lie below it.
+fn cut(locked: &[Pair], count: usize, scale: f64) -> (f64, usize) {
+    let l: Vec<f64> = locked.iter().map(|p| p.lambda).collect();
+    let apart = |a: f64, b: f64| b - a > 1e-8 * a.abs().max(b.abs()).max(1e-12 * scale);
+    let at = (count..l.len()).find(|&k| apart(l[k - 1], l[k]));
+    let c = match at {
+        Some(k) => 0.5 * (l[k - 1] + l[k]),
+        None => {
+            let last = l[l.len() - 1];
+            last + 1e-6 * last.abs().max(1e-6 * scale)
+        }
+    };
+    (c, l.iter().filter(|&&v| v < c).count())
+}
+
+/// The inertia count at `c`, nudged up a little when c is an eigenvalue.
+fn count_near(
+    pattern: &Pattern,
+    kk: &Symmetric,
+    mm: &Symmetric,
+    c: f64,
+    scale: f64,
+) -> Result<Option<usize>, AnalysisError> {
+    let mut c = c;
+    for _ in 0..3 {
+        if let Some(k) = pattern.count_below(kk, mm, c)? {
+            return Ok(Some(k));
+        }
+        c += 1e-10 * c.abs().max(1e-6 * scale);
+    }
+    Ok(None)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn modes(
+    sys: &SparseSystem,
+    kk: &Symmetric,
+    mm: &Symmetric,
+    locked: Vec<Pair>,
+    count: usize,
+    scale: f64,
+    shift: f64,
+    checked_below: f64,
+    count_below: usize,
+    steps: usize,
+) -> Result<LowestModes, AnalysisError> {
+    let n = sys.n();
+    let (norm_k, norm_m) = (kk.frobenius(), mm.frobenius());
+    let inputs: Vec<(Vec<f64>, Vec<f64>)> = (0..sys.m())
+        .map(|j| (sys.mass.input_column(j), sys.stiffness.input_column(j)))
+        .collect();
+    let (mut mx, mut kx) = (vec![0.0; n], vec![0.0; n]);
+    let mut residual = 0.0f64;
+    let mut modes = Vec::with_capacity(count);
+    for pair in locked.into_iter().take(count) {
+        let (lambda, mut shape) = (pair.lambda, pair.x);
+        if !lambda.is_finite() || shape.iter().any(|v| !v.is_finite()) {
+            return Err(AnalysisError::NotFinite("the lowest modes"));
+        }
+        mm.times(&shape, &mut mx);
+        kk.times(&shape, &mut kx);
+        let shares: Vec<f64> = shape.iter().zip(&mx).map(|(a, b)| a * b).collect();
+        let dominant = (0..n).fold(0, |best, i| if shares[i] > shares[best] { i } else { best });
+        if shape[dominant] < 0.0 {
+            shape.iter_mut().for_each(|v| *v = -*v);
+        }
+        let xnorm = shape.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let res = kx
+            .iter()
+            .zip(&mx)
+            .map(|(a, b)| (a - lambda * b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let denom = (norm_k + lambda.abs() * norm_m) * xnorm;
+        if denom > 0.0 {
+            residual = residual.max(res / denom);
+        }
+        let kind = classify(lambda, scale);
+        let omega = if kind == ModeKind::RigidBody {
+            0.0
+        } else {
+            lambda.abs().sqrt()
+        };
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let effective_mass = inputs
+            .iter()
+            .map(|(mq, kq)| {
+                (kind != ModeKind::RigidBody)
+                    .then(|| dot(&shape, mq) - dot(&shape, kq) / lambda)
+                    .map(|g| g * g)
+            })
+            .collect();
+        modes.push(Mode {
+            kind,
+            omega_squared: lambda,
+            omega_rad_s: omega,
+            frequency_hz: omega / (2.0 * std::f64::consts::PI),
+            shape,
+            energy_shares: shares,
+            dominant,
+            effective_mass,
+        });
+    }
+    if residual > 1e-8 {
+        return Err(AnalysisError::Inaccurate {
+            what: "lowest modes",
+            residual,
+        });
+    }
+    Ok(LowestModes {
+        modes,
+        residual,
+        shift,
+        checked_below,
+        count_below,
+        steps,
+    })
+}
