@@ -91,8 +91,52 @@ def fmt(s):
     return f"{s:.3g} s" if s >= 0.1 else f"{s * 1e3:.3g} ms"
 
 
+def chain_matrices(n):
+    """K and M of `chain(n)` built here from its energies (not read from
+    bodyvib): each element adds k·w wᵀ over the coordinates."""
+    import scipy.sparse as sp
+    rows, cols, vals = [], [], []
+
+    def add(k, w):
+        for i, a in w:
+            for j, b in w:
+                rows.append(i), cols.append(j), vals.append(k * a * b)
+    k = 1.0e4
+    add(k, [(0, 1.0)])
+    for i in range(1, n):
+        add(k, [(i, 1.0), (i - 1, -1.0)])
+    for i in range(2, n, 3):
+        add(0.1 * k, [(i, 1.0), (i - 2, -0.5)])
+    K = sp.csc_matrix((vals, (rows, cols)), shape=(n, n))
+    M = sp.diags([1.0 * (1 + 0.001 * i) for i in range(n)], format="csc")
+    return K, M
+
+
+def lowest_table(tmp):
+    """The 20 lowest modes of large sparse chains: `modes --lowest 20`, the
+    whole process (reading the file, assembling, Lanczos, JSON), against
+    scipy's ARPACK shift-invert `eigsh(K, 20, M, sigma=0)` on matrices
+    already built."""
+    import scipy.sparse.linalg as spla
+    print("| model | `modes --lowest 20`, whole process | scipy `eigsh(K, 20, M, sigma=0)` | ratio | ω² agree |")
+    print("|---|---|---|---|---|")
+    for n in (1000, 10000, 50000):
+        path = os.path.join(tmp, f"chain{n}.toml")
+        chain(n, path)
+        cmd = [BODYVIB, "modes", path, "--lowest", "20", "--format", "json"]
+        t = whole(cmd, 3)
+        out = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+        w2 = [m["omega_rad_s"] ** 2 for m in out["modes"]]
+        K, M = chain_matrices(n)
+        s, (lam, _) = median_of(lambda: spla.eigsh(K, k=20, M=M, sigma=0, which="LM"), 3)
+        print(f"| chain, n = {n} | {fmt(t)} | {fmt(s)} | {s / t:.2f}× | {rel(w2, lam):.0e} |")
+
+
 def main():
     tmp = tempfile.mkdtemp()
+    if "--lowest" in sys.argv:
+        lowest_table(tmp)
+        return
     models = []
     for n in (7, 200, 400, 1000):
         path = os.path.join(tmp, f"chain{n}.toml")

@@ -159,9 +159,23 @@ impl Model {
             Ok(f)
         };
 
+        // The motion of an inertia or element, as its terms.
+        let terms = |field: &Field| -> Result<Vec<(usize, f64)>, ModelError> {
+            let f = field
+                .expr
+                .eval_sparse(&field.text, n + m, &lookup)
+                .map_err(|e| self.field_error(field, e.offset(), e.into()))?;
+            if f.constant != 0.0 {
+                return Err(self.field_error(field, 0, ModelErrorKind::ConstantTerm(f.constant)));
+            }
+            if !f.has_motion() {
+                return Err(self.field_error(field, 0, ModelErrorKind::NoMotion));
+            }
+            Ok(f.terms)
+        };
         // weight·wᵢ·wⱼ must stay finite even when each factor is.
-        let finite = |field: &Field, weight: f64, w: &[f64]| -> Result<(), ModelError> {
-            let big = w.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+        let finite = |field: &Field, weight: f64, w: &[(usize, f64)]| -> Result<(), ModelError> {
+            let big = w.iter().fold(0.0f64, |m, c| m.max(c.1.abs()));
             if (weight * big * big).is_finite() {
                 Ok(())
             } else {
@@ -175,23 +189,23 @@ impl Model {
         let mut mass = B::zeros(n, m);
         for inertia in &self.inertias {
             let v = constant(&inertia.value, "mass (or rotary inertia)")?;
-            let w = motion(&inertia.motion)?.coeffs;
+            let w = terms(&inertia.motion)?;
             finite(&inertia.value, v, &w)?;
-            mass.add_square(v, &w);
+            mass.add_terms(v, &w);
         }
         let mut damping = B::zeros(n, m);
         let mut stiffness = B::zeros(n, m);
         for e in &self.elements {
-            let s = motion(&e.stretch)?;
+            let s = terms(&e.stretch)?;
             if let Some(k) = &e.stiffness {
                 let v = constant(k, "stiffness")?;
-                finite(k, v, &s.coeffs)?;
-                stiffness.add_square(v, &s.coeffs);
+                finite(k, v, &s)?;
+                stiffness.add_terms(v, &s);
             }
             if let Some(c) = &e.damping {
                 let v = constant(c, "damping")?;
-                finite(c, v, &s.coeffs)?;
-                damping.add_square(v, &s.coeffs);
+                finite(c, v, &s)?;
+                damping.add_terms(v, &s);
             }
         }
         let signed = |field: &Field| -> Result<f64, ModelError> {

@@ -27,16 +27,21 @@ pub trait Terms: Clone + std::fmt::Debug {
 
     /// Adds `weight·w wᵀ` where `w = [a; b]` over coordinates then inputs.
     fn add_square(&mut self, weight: f64, w: &[f64]) {
-        // Only the motions in w: an element's cost is its own size squared,
-        // not the model's.
         let nonzero: Vec<(usize, f64)> = w
             .iter()
             .copied()
             .enumerate()
             .filter(|&(_, c)| c != 0.0)
             .collect();
-        for &(i, wi) in &nonzero {
-            for &(j, wj) in &nonzero {
+        self.add_terms(weight, &nonzero);
+    }
+
+    /// Adds `weight·w wᵀ` for w given by its terms (variable, coefficient),
+    /// ascending in variable: an element's cost is its own size squared,
+    /// not the model's.
+    fn add_terms(&mut self, weight: f64, terms: &[(usize, f64)]) {
+        for &(i, wi) in terms.iter().filter(|t| t.1 != 0.0) {
+            for &(j, wj) in terms.iter().filter(|t| t.1 != 0.0) {
                 // wi·wj first: exactly symmetric (products commute, chains do not).
                 self.add(i, j, weight * (wi * wj));
             }

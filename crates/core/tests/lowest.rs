@@ -145,7 +145,7 @@ fn a_free_chain_has_a_rigid_body_mode() {
     assert_eq!(low.modes[0].effective_mass[0], None);
     assert!(low.shift < 0.0);
     for (a, b) in low.modes.iter().zip(&dense.modes).skip(1) {
-        assert!(close(a.omega_squared, b.omega_squared, 1.0, 1e-9));
+        assert!(close(a.omega_squared, b.omega_squared, 1.0, 1e-9), "{} {}", a.omega_squared, b.omega_squared);
     }
 }
 
@@ -189,7 +189,7 @@ fn bad_counts_and_masses_are_refused_with_their_messages() {
     }
     let err = lowest_modes(&two([1.0, -1.0]), 1).unwrap_err();
     assert!(matches!(err, AnalysisError::MassNotPositiveDefinite), "{err}");
-    assert!(MAX_LOWEST >= 20);
+    const { assert!(MAX_LOWEST >= 20) };
 }
 
 #[test]

@@ -78,6 +78,11 @@ pub enum Command {
         /// With --plot: only mode N (1-based), animated (an SVG that moves).
         #[arg(long, value_name = "N", requires = "plot")]
         animate: Option<usize>,
+        /// Only the N lowest undamped modes, found sparse (shift-invert
+        /// Lanczos, checked by Sylvester's inertia): for a large model, to
+        /// 200 000 coordinates. No damped modes or plot.
+        #[arg(long, value_name = "N", conflicts_with = "plot")]
+        lowest: Option<usize>,
         #[command(flatten)]
         out: OutputArgs,
     },

@@ -6,6 +6,7 @@ mod factors;
 mod fit;
 mod frf;
 mod inspect;
+mod lowest;
 mod modes;
 pub(crate) mod psd;
 mod references;
@@ -46,9 +47,17 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Modes {
             model,
             format,
+            lowest: Some(count),
+            out,
+            ..
+        } => lowest::run(&model, count, format, out.output.as_deref()),
+        Command::Modes {
+            model,
+            format,
             plot,
             animate,
             out,
+            ..
         } => modes::run(
             &model,
             format,
@@ -71,6 +80,26 @@ pub fn run(cli: Cli) -> Result<()> {
 
 /// Loads and assembles MODEL (a preset or a path).
 pub fn load(spec: &str) -> Result<(Model, System)> {
+    let model = read(spec)?;
+    let system = model.assemble()?;
+    for w in model.warnings() {
+        eprintln!("bodyvib: warning: {w}");
+    }
+    Ok((model, system))
+}
+
+/// As [`load`], the model assembled sparse (for its lowest modes).
+pub fn load_sparse(spec: &str) -> Result<(Model, bodyvib_core::system::SparseSystem)> {
+    let model = read(spec)?;
+    let system = model.assemble_sparse()?;
+    for w in model.warnings() {
+        eprintln!("bodyvib: warning: {w}");
+    }
+    Ok((model, system))
+}
+
+/// Reads a preset or a model file, `--linear` applied.
+fn read(spec: &str) -> Result<Model> {
     let model = match LIBRARY.get() {
         Some(library) => presets::load_with(spec, library),
         None => presets::load(spec),
@@ -82,12 +111,7 @@ pub fn load(spec: &str) -> Result<(Model, System)> {
             e.into()
         }
     })?;
-    let model = linear_if_asked(model);
-    let system = model.assemble()?;
-    for w in model.warnings() {
-        eprintln!("bodyvib: warning: {w}");
-    }
-    Ok((model, system))
+    Ok(linear_if_asked(model))
 }
 
 /// Parses a model's text as if it were the file `origin`, attachments found

@@ -3,7 +3,8 @@
 use std::path::Path;
 
 use anyhow::Result;
-use bodyvib_core::modal::{DampedMode, DampedModes, ModalReport, ModeKind, Modes};
+use bodyvib_core::modal::{DampedMode, DampedModes, ModalReport, Mode, ModeKind, Modes};
+use bodyvib_core::system::{Coordinate, Input};
 use bodyvib_core::{Model, System};
 
 use super::load;
@@ -37,7 +38,7 @@ pub fn run(
             let r = report(&sys, &model, &modes, &damped)?;
             format!("{}\n", serde_json::to_string_pretty(&r)?)
         }
-        Format::Csv => to_csv(&sys, &modes),
+        Format::Csv => to_csv(&sys.coordinates, &sys.inputs, &modes.modes),
         Format::Table => to_table(&sys, &modes, &damped),
     };
     emit(output, &text)
@@ -94,24 +95,21 @@ pub fn damped_row(d: &DampedMode) -> Vec<String> {
     }
 }
 
-fn to_csv(sys: &System, modes: &Modes) -> String {
+/// One row a mode: kind, ω, f, dominant coordinate, shape, effective masses.
+pub fn to_csv(coordinates: &[Coordinate], inputs: &[Input], modes: &[Mode]) -> String {
     let mut header: Vec<String> = ["mode", "kind", "omega_rad_s", "frequency_hz", "dominant"]
         .map(String::from)
         .to_vec();
-    header.extend(sys.coordinates.iter().map(|c| format!("shape_{}", c.name)));
-    header.extend(
-        sys.inputs
-            .iter()
-            .map(|u| format!("effective_mass_{}", u.name)),
-    );
+    header.extend(coordinates.iter().map(|c| format!("shape_{}", c.name)));
+    header.extend(inputs.iter().map(|u| format!("effective_mass_{}", u.name)));
     let mut out = csv_line(&header);
-    for (i, m) in modes.modes.iter().enumerate() {
+    for (i, m) in modes.iter().enumerate() {
         let mut row = vec![
             (i + 1).to_string(),
             m.kind.name().to_string(),
             m.omega_rad_s.to_string(),
             m.frequency_hz.to_string(),
-            sys.coordinates[m.dominant].name.clone(),
+            coordinates[m.dominant].name.clone(),
         ];
         row.extend(m.shape.iter().map(|v| v.to_string()));
         row.extend(
@@ -131,39 +129,7 @@ fn to_table(sys: &System, modes: &Modes, damped: &DampedModes) -> String {
         sys.n(),
         sys.m()
     );
-    let mut header: Vec<String> = vec![
-        "mode".into(),
-        "ω (rad/s)".into(),
-        "f (Hz)".into(),
-        "dominant".into(),
-        "share".into(),
-    ];
-    header.extend(
-        sys.inputs
-            .iter()
-            .map(|u| format!("eff. mass {} (kg)", u.name)),
-    );
-    let mut t = Table::new(header, 0);
-    for (i, m) in modes.modes.iter().enumerate() {
-        let mut omega = num(m.omega_rad_s, 5);
-        if m.kind == ModeKind::Unstable {
-            omega = format!("unstable {omega}");
-        }
-        let mut row = vec![
-            (i + 1).to_string(),
-            omega,
-            num(m.frequency_hz, 4),
-            sys.coordinates[m.dominant].name.clone(),
-            format!("{:.2}", m.energy_shares[m.dominant]),
-        ];
-        row.extend(
-            m.effective_mass
-                .iter()
-                .map(|v| v.map(|v| num(v, 4)).unwrap_or_else(|| "-".into())),
-        );
-        t.push(row);
-    }
-    out.push_str(&t.render());
+    out.push_str(&mode_table(&sys.coordinates, &sys.inputs, &modes.modes));
     for (u, m) in sys.inputs.iter().zip(&modes.static_mass) {
         if let Some(m) = m {
             out.push_str(&format!(
@@ -199,4 +165,37 @@ fn to_table(sys: &System, modes: &Modes, damped: &DampedModes) -> String {
     }
     out.push_str(&t.render());
     out
+}
+
+/// A table of modes: ω, f, dominant coordinate, its share, effective masses.
+pub fn mode_table(coordinates: &[Coordinate], inputs: &[Input], modes: &[Mode]) -> String {
+    let mut header: Vec<String> = vec![
+        "mode".into(),
+        "ω (rad/s)".into(),
+        "f (Hz)".into(),
+        "dominant".into(),
+        "share".into(),
+    ];
+    header.extend(inputs.iter().map(|u| format!("eff. mass {} (kg)", u.name)));
+    let mut t = Table::new(header, 0);
+    for (i, m) in modes.iter().enumerate() {
+        let mut omega = num(m.omega_rad_s, 5);
+        if m.kind == ModeKind::Unstable {
+            omega = format!("unstable {omega}");
+        }
+        let mut row = vec![
+            (i + 1).to_string(),
+            omega,
+            num(m.frequency_hz, 4),
+            coordinates[m.dominant].name.clone(),
+            format!("{:.2}", m.energy_shares[m.dominant]),
+        ];
+        row.extend(
+            m.effective_mass
+                .iter()
+                .map(|v| v.map(|v| num(v, 4)).unwrap_or_else(|| "-".into())),
+        );
+        t.push(row);
+    }
+    t.render()
 }

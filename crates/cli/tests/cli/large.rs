@@ -87,3 +87,53 @@ fn a_model_attached_a_hundred_times() {
     );
     assert!(out.contains("701 undamped modes"), "{out}");
 }
+
+/// `modes --lowest N`: the sparse path gives the dense path's lowest modes
+/// (a second method) on a model both can solve.
+#[test]
+fn the_lowest_modes_sparse_are_the_dense_ones() {
+    let dir = Dir::new();
+    let path = dir.write("chain100.toml", &chain(100));
+    let path = path.to_str().unwrap();
+    let dense = bodyvib(&["modes", path, "--format", "json"]).json();
+    let sparse = bodyvib(&["modes", path, "--lowest", "6", "--format", "json"]).json();
+    assert_eq!(sparse["method"], "shift-invert Lanczos");
+    assert!(sparse["count_below"].as_u64().unwrap() >= 6);
+    assert!(sparse["residual"].as_f64().unwrap() < 1e-10);
+    let (d, s) = (dense["modes"].as_array().unwrap(), sparse["modes"].as_array().unwrap());
+    assert_eq!(s.len(), 6);
+    for (a, b) in s.iter().zip(d) {
+        let (fa, fb) = (a["frequency_hz"].as_f64().unwrap(), b["frequency_hz"].as_f64().unwrap());
+        assert!((fa / fb - 1.0).abs() < 1e-9, "{fa} {fb}");
+        assert_eq!(a["dominant"], b["dominant"]);
+        let (ea, eb) = (
+            a["effective_mass"]["base"].as_f64().unwrap(),
+            b["effective_mass"]["base"].as_f64().unwrap(),
+        );
+        assert!((ea - eb).abs() < 1e-6 * 105.0, "{ea} {eb}");
+    }
+    let table = bodyvib(&["modes", path, "--lowest", "2"]).ok().to_string();
+    assert!(table.contains("the 2 lowest undamped modes"), "{table}");
+    assert!(table.contains("by Sylvester's inertia, and the runs found them all"), "{table}");
+    let csv = bodyvib(&["modes", path, "--lowest", "2", "--format", "csv"]).ok().to_string();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+}
+
+/// Above the dense analyses' limit, `modes` says to find the lowest modes
+/// sparse, and `--lowest` does.
+#[test]
+fn a_model_too_large_for_dense_modes_has_its_lowest_found_sparse() {
+    let dir = Dir::new();
+    let path = dir.write("chain5001.toml", &chain(5001));
+    let path = path.to_str().unwrap();
+    bodyvib(&["modes", path]).error_with(&[
+        "the model has 5001 coordinates, more than the 5000 the dense analyses take",
+        "`modes --lowest N`",
+    ]);
+    let v = bodyvib(&["modes", path, "--lowest", "3", "--format", "json"]).json();
+    assert_eq!(v["coordinates"].as_array().unwrap().len(), 5001);
+    assert_eq!(v["modes"].as_array().unwrap().len(), 3);
+    assert!(v["count_below"].as_u64().unwrap() >= 3);
+    bodyvib(&["modes", path, "--lowest", "0"])
+        .error_with(&["asked for 0 of the lowest modes: give 1 to 1000"]);
+}

@@ -24,10 +24,45 @@ pub struct LinearForm {
     pub coeffs: Vec<f64>,
 }
 
+/// `constant + Σ c·variable_i` over the terms (i, c), ascending in i: a
+/// form's cost is the motions it names, not the model's size.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SparseForm {
+    /// The part that does not depend on any motion.
+    pub constant: f64,
+    /// (variable, coefficient), ascending in variable, each once.
+    pub terms: Vec<(usize, f64)>,
+}
+
+impl SparseForm {
+    /// True when some motion variable has a non-zero coefficient.
+    pub fn has_motion(&self) -> bool {
+        self.terms.iter().any(|&(_, c)| c != 0.0)
+    }
+
+    /// The coefficients over `nvars` variables.
+    pub fn dense(&self, nvars: usize) -> LinearForm {
+        let mut coeffs = vec![0.0; nvars];
+        for &(i, c) in &self.terms {
+            coeffs[i] += c;
+        }
+        LinearForm {
+            constant: self.constant,
+            coeffs,
+        }
+    }
+
+    fn scaled(mut self, s: f64) -> Self {
+        self.constant *= s;
+        self.terms.iter_mut().for_each(|(_, c)| *c *= s);
+        self
+    }
+}
+
 /// Intermediate value: a plain number, or a form that depends on motions.
 enum Value {
     Const(f64),
-    Lin(LinearForm),
+    Lin(SparseForm),
 }
 
 impl Expr {
@@ -82,10 +117,24 @@ impl Expr {
         nvars: usize,
         lookup: &dyn Fn(&str) -> Option<Symbol>,
     ) -> Result<LinearForm, ExprError> {
+        Ok(self.eval_sparse(src, nvars, lookup)?.dense(nvars))
+    }
+
+    /// As [`Expr::eval_linear`], the coefficients as (variable,
+    /// coefficient) terms.
+    ///
+    /// # Errors
+    /// As [`Expr::eval_linear`].
+    pub fn eval_sparse(
+        &self,
+        src: &str,
+        nvars: usize,
+        lookup: &dyn Fn(&str) -> Option<Symbol>,
+    ) -> Result<SparseForm, ExprError> {
         Ok(match self.eval(src, nvars, lookup)? {
-            Value::Const(c) => LinearForm {
+            Value::Const(c) => SparseForm {
                 constant: c,
-                coeffs: vec![0.0; nvars],
+                terms: Vec::new(),
             },
             Value::Lin(f) => f,
         })
@@ -106,17 +155,18 @@ impl Expr {
             ExprKind::Number(v) => Value::Const(*v),
             ExprKind::Name(name) => match lookup(name) {
                 Some(Symbol::Value(v)) => Value::Const(v),
-                Some(Symbol::Variable(i)) if i < nvars => {
-                    let mut coeffs = vec![0.0; nvars];
-                    coeffs[i] = 1.0;
-                    Value::Lin(LinearForm {
-                        constant: 0.0,
-                        coeffs,
-                    })
-                }
-                Some(Symbol::Form(c)) if c.len() == nvars => Value::Lin(LinearForm {
+                Some(Symbol::Variable(i)) if i < nvars => Value::Lin(SparseForm {
                     constant: 0.0,
-                    coeffs: c.to_vec(),
+                    terms: vec![(i, 1.0)],
+                }),
+                Some(Symbol::Form(c)) if c.len() == nvars => Value::Lin(SparseForm {
+                    constant: 0.0,
+                    terms: c
+                        .iter()
+                        .copied()
+                        .enumerate()
+                        .filter(|&(_, v)| v != 0.0)
+                        .collect(),
                 }),
                 Some(Symbol::Variable(_) | Symbol::Form(_)) => {
                     return Err(ExprError::MotionNotAllowed {
@@ -172,7 +222,7 @@ impl Expr {
         };
         let finite = match &value {
             Value::Const(v) => v.is_finite(),
-            Value::Lin(f) => f.constant.is_finite() && f.coeffs.iter().all(|c| c.is_finite()),
+            Value::Lin(f) => f.constant.is_finite() && f.terms.iter().all(|(_, c)| c.is_finite()),
         };
         if !finite {
             return Err(ExprError::NotFinite {
@@ -185,12 +235,6 @@ impl Expr {
 }
 
 impl LinearForm {
-    fn scaled(mut self, s: f64) -> Self {
-        self.constant *= s;
-        self.coeffs.iter_mut().for_each(|c| *c *= s);
-        self
-    }
-
     /// True when some motion variable has a non-zero coefficient.
     pub fn has_motion(&self) -> bool {
         self.coeffs.iter().any(|&c| c != 0.0)
@@ -209,13 +253,37 @@ fn add(x: Value, y: Value, sign: f64) -> Value {
             f.constant += a;
             Value::Lin(f)
         }
-        (Value::Lin(mut f), Value::Lin(g)) => {
-            f.constant += sign * g.constant;
-            f.coeffs
-                .iter_mut()
-                .zip(&g.coeffs)
-                .for_each(|(a, b)| *a += sign * b);
-            Value::Lin(f)
+        (Value::Lin(f), Value::Lin(g)) => {
+            // Merged in order of the variables: a + sign·b where both have one.
+            let mut terms = Vec::with_capacity(f.terms.len() + g.terms.len());
+            let (mut a, mut b) = (f.terms.iter().peekable(), g.terms.iter().peekable());
+            loop {
+                let next = match (a.peek(), b.peek()) {
+                    (Some(&&(i, x)), Some(&&(j, y))) if i == j => {
+                        a.next();
+                        b.next();
+                        (i, x + sign * y)
+                    }
+                    (Some(&&(i, x)), Some(&&(j, _))) if i < j => {
+                        a.next();
+                        (i, x)
+                    }
+                    (Some(&&(i, x)), None) => {
+                        a.next();
+                        (i, x)
+                    }
+                    (_, Some(&&(j, y))) => {
+                        b.next();
+                        (j, sign * y)
+                    }
+                    (None, None) => break,
+                };
+                terms.push(next);
+            }
+            Value::Lin(SparseForm {
+                constant: f.constant + sign * g.constant,
+                terms,
+            })
         }
     }
 }

@@ -15,7 +15,7 @@
 mod linear;
 mod parse;
 
-pub use linear::{LinearForm, Symbol};
+pub use linear::{LinearForm, SparseForm, Symbol};
 pub use parse::parse;
 
 use std::ops::Range;

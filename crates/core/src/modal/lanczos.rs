@@ -80,8 +80,10 @@ pub(crate) fn run(
         let b = dot(&w, &mw).max(0.0).sqrt();
         let steps = j + 1;
         // An invariant subspace (b tiny next to α) makes every Ritz pair exact.
-        let invariant = !(b > 1e-13 * alpha.iter().fold(0.0f64, |s, a| s.max(a.abs())));
-        if invariant || steps >= max_steps || steps % CHECK_EVERY == 0 {
+        let big = alpha.iter().fold(0.0f64, |s, a| s.max(a.abs()));
+        // (Written so that a NaN b also counts as the end.)
+        let invariant = b.partial_cmp(&(1e-13 * big)) != Some(std::cmp::Ordering::Greater);
+        if invariant || steps >= max_steps || steps.is_multiple_of(CHECK_EVERY) {
             let (theta, y) = ritz(&alpha, &beta)?;
             let residual = |r: usize| if invariant { 0.0 } else { (b * y[(steps - 1, r)]).abs() };
             // θ descending: the largest first.

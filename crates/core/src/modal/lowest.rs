@@ -107,12 +107,15 @@ pub fn lowest_modes(sys: &SparseSystem, count: usize) -> Result<LowestModes, Ana
 
     let mut locked: Vec<Pair> = Vec::new();
     let mut wanted = (count + 2).min(n);
+    // Doubled after a run that converged nothing.
+    let mut budget = 1;
     // A run finds one copy of each repeated eigenvalue at least: enough
     // rounds for the most copies there can be among the wanted.
     for round in 0..(wanted as u64 + 12) {
         if locked.len() < wanted {
             let need = wanted - locked.len();
-            let max_steps = (4 * need).max(2 * need + 40).min(n - locked.len());
+            let room = n - locked.len();
+            let max_steps = ((4 * need).max(2 * need + 40) * budget).min(room);
             if max_steps.saturating_add(locked.len()).saturating_mul(n) > MAX_BASIS_VALUES {
                 return Err(AnalysisError::TooLarge {
                     what: "the Lanczos basis",
@@ -123,7 +126,11 @@ pub fn lowest_modes(sys: &SparseSystem, count: usize) -> Result<LowestModes, Ana
             let run = lanczos::run(&mut factor, &mm, sigma, &locked, need, max_steps, round + 2)?;
             steps += run.steps;
             if run.pairs.is_empty() {
-                return Err(AnalysisError::NoConvergence("the lowest modes"));
+                if max_steps >= room {
+                    return Err(AnalysisError::NoConvergence("the lowest modes"));
+                }
+                budget *= 2;
+                continue;
             }
             locked.extend(run.pairs);
             continue;
@@ -152,8 +159,10 @@ fn shift(
     mm: &Symmetric,
     scale: f64,
 ) -> Result<(f64, usize), AnalysisError> {
-    // Below zero (rigid-body modes), and further down past unstable ones.
-    let mut sigma0 = -1e-6 * scale;
+    // Just below zero (rigid-body modes, without making the lowest elastic
+    // ones of a long chain, 10⁻¹⁰ of the scale, look alike), and further
+    // down past unstable ones.
+    let mut sigma0 = -1e-10 * scale;
     let mut factor = None;
     for _ in 0..40 {
         if let Some(f) = pattern.cholesky(kk, mm, sigma0)? {
@@ -235,15 +244,26 @@ fn modes(
         .map(|j| (sys.mass.input_column(j), sys.stiffness.input_column(j)))
         .collect();
     let (mut mx, mut kx) = (vec![0.0; n], vec![0.0; n]);
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let mut residual = 0.0f64;
     let mut modes = Vec::with_capacity(count);
     for pair in locked.into_iter().take(count) {
-        let (lambda, mut shape) = (pair.lambda, pair.x);
+        let mut shape = pair.x;
+        mm.times(&shape, &mut mx);
+        kk.times(&shape, &mut kx);
+        // The Rayleigh quotient, with the matrices themselves: its error is
+        // the square of the vector's, which the solves near a singular
+        // K − σM (a rigid-body mode) limit.
+        let (xkx, xmx) = (dot(&shape, &kx), dot(&shape, &mx));
+        let lambda = xkx / xmx;
         if !lambda.is_finite() || shape.iter().any(|v| !v.is_finite()) {
             return Err(AnalysisError::NotFinite("the lowest modes"));
         }
-        mm.times(&shape, &mut mx);
-        kk.times(&shape, &mut kx);
+        // Mass-normalised again (x Mx = 1 to rounding already).
+        let norm = xmx.sqrt();
+        shape.iter_mut().for_each(|v| *v /= norm);
+        mx.iter_mut().for_each(|v| *v /= norm);
+        kx.iter_mut().for_each(|v| *v /= norm);
         let shares: Vec<f64> = shape.iter().zip(&mx).map(|(a, b)| a * b).collect();
         let dominant = (0..n).fold(0, |best, i| if shares[i] > shares[best] { i } else { best });
         if shape[dominant] < 0.0 {
@@ -266,7 +286,6 @@ fn modes(
         } else {
             lambda.abs().sqrt()
         };
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let effective_mass = inputs
             .iter()
             .map(|(mq, kq)| {
@@ -286,6 +305,8 @@ fn modes(
             effective_mass,
         });
     }
+    // Refined values of a near-double pair may swap.
+    modes.sort_by(|a, b| a.omega_squared.total_cmp(&b.omega_squared));
     if residual > 1e-8 {
         return Err(AnalysisError::Inaccurate {
             what: "lowest modes",

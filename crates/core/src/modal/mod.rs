@@ -13,7 +13,7 @@ mod undamped;
 
 pub use damped::{DampedMode, DampedModes, damped_modes};
 pub use passive::{Passivity, passivity};
-pub use report::{ModalReport, NamedMode};
+pub use report::{LowestReport, ModalReport, NamedMode};
 pub use state::{Solver, StateEigen, state_eigen, state_matrix};
 pub use lowest::{LowestModes, lowest_modes};
 pub use pencil::MAX_FACTOR_VALUES;

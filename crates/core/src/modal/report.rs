@@ -7,9 +7,9 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
-use super::{DampedMode, DampedModes, ModeKind, Modes};
+use super::{DampedMode, DampedModes, LowestModes, Mode, ModeKind, Modes};
 use crate::multibody::posture::Posture;
-use crate::system::System;
+use crate::system::{Coordinate, Input, SparseSystem, System};
 
 impl Serialize for ModeKind {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -130,34 +130,11 @@ impl ModalReport {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn new(sys: &System, modes: &Modes, damped: &DampedModes) -> ModalReport {
-        let by_input = |values: &[Option<f64>]| -> BTreeMap<String, Option<f64>> {
-            sys.inputs
-                .iter()
-                .zip(values)
-                .map(|(u, v)| (u.name.clone(), *v))
-                .collect()
-        };
         ModalReport {
             model: sys.name.clone(),
             coordinates: sys.coordinates.iter().map(|c| c.name.clone()).collect(),
-            modes: modes
-                .modes
-                .iter()
-                .enumerate()
-                .map(|(i, m)| NamedMode {
-                    mode: i + 1,
-                    kind: m.kind,
-                    omega_rad_s: m.omega_rad_s,
-                    frequency_hz: m.frequency_hz,
-                    dominant: sys.coordinates[m.dominant].name.clone(),
-                    shape: m.shape.clone(),
-                    energy_shares: m.energy_shares.clone(),
-                    effective_mass: by_input(&m.effective_mass),
-                    posture: None,
-                    posture_scale: None,
-                })
-                .collect(),
-            static_mass: by_input(&modes.static_mass),
+            modes: named(&sys.coordinates, &sys.inputs, &modes.modes),
+            static_mass: by_input(&sys.inputs, &modes.static_mass),
             residual: modes.residual,
             damped_modes: damped.modes.clone(),
             damped_residual: damped.residual,
@@ -178,6 +155,87 @@ impl ModalReport {
             }
         }
         self
+    }
+}
+
+/// Values by input name.
+fn by_input(inputs: &[Input], values: &[Option<f64>]) -> BTreeMap<String, Option<f64>> {
+    inputs
+        .iter()
+        .zip(values)
+        .map(|(u, v)| (u.name.clone(), *v))
+        .collect()
+}
+
+/// The modes under the coordinates' and inputs' names, numbered from 1.
+fn named(coordinates: &[Coordinate], inputs: &[Input], modes: &[Mode]) -> Vec<NamedMode> {
+    modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| NamedMode {
+            mode: i + 1,
+            kind: m.kind,
+            omega_rad_s: m.omega_rad_s,
+            frequency_hz: m.frequency_hz,
+            dominant: coordinates[m.dominant].name.clone(),
+            shape: m.shape.clone(),
+            energy_shares: m.energy_shares.clone(),
+            effective_mass: by_input(inputs, &m.effective_mass),
+            posture: None,
+            posture_scale: None,
+        })
+        .collect()
+}
+
+/// The lowest modes of a sparse model, named (`modes --lowest N --format
+/// json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LowestReport {
+    /// The system's name.
+    pub model: String,
+    /// `shift-invert Lanczos`.
+    pub method: &'static str,
+    /// Coordinate names, in the order of the shapes' entries.
+    pub coordinates: Vec<String>,
+    /// The lowest undamped modes, ascending in ω².
+    pub modes: Vec<NamedMode>,
+    /// Relative eigen-residual, as the dense modes'.
+    pub residual: f64,
+    /// The Lanczos shift σ (rad²/s²).
+    pub shift_rad2_s2: f64,
+    /// The point below which the eigenvalues were counted (rad²/s²).
+    pub checked_below_rad2_s2: f64,
+    /// How many eigenvalues lie below it (Sylvester's law of inertia); all
+    /// were found.
+    pub count_below: usize,
+    /// Lanczos steps taken.
+    pub steps: usize,
+}
+
+impl LowestReport {
+    /// Names the lowest modes of `sys`.
+    ///
+    /// # Example
+    /// ```
+    /// use bodyvib_core::modal::{LowestReport, lowest_modes};
+    /// let sys = bodyvib_core::presets::load("seated7")?.assemble_sparse()?;
+    /// let r = LowestReport::new(&sys, &lowest_modes(&sys, 2)?);
+    /// assert_eq!(r.modes[1].mode, 2);
+    /// assert_eq!(r.method, "shift-invert Lanczos");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn new(sys: &SparseSystem, lowest: &LowestModes) -> LowestReport {
+        LowestReport {
+            model: sys.name.clone(),
+            method: "shift-invert Lanczos",
+            coordinates: sys.coordinates.iter().map(|c| c.name.clone()).collect(),
+            modes: named(&sys.coordinates, &sys.inputs, &lowest.modes),
+            residual: lowest.residual,
+            shift_rad2_s2: lowest.shift,
+            checked_below_rad2_s2: lowest.checked_below,
+            count_below: lowest.count_below,
+            steps: lowest.steps,
+        }
     }
 }
 
