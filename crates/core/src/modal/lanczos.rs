@@ -9,7 +9,7 @@
 //! finds the other copy of a repeated eigenvalue, which one Krylov space
 //! cannot hold.
 
-use faer::{Mat, Side};
+use faer::{ColRef, Mat, MatRef, Side};
 
 use super::pencil::{Factor, Symmetric};
 use crate::error::AnalysisError;
@@ -51,37 +51,43 @@ pub(crate) fn run(
     seed: u64,
 ) -> Result<Run, AnalysisError> {
     let n = m.n();
-    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(max_steps + 1);
+    // Columns: the locked vectors, then the basis; the products with them
+    // are faer's (vectorised) matrix–vector products.
+    let held = locked.len();
+    let mut q = Mat::<f64>::zeros(n, held + max_steps + 1);
+    for (c, p) in locked.iter().enumerate() {
+        q.col_as_slice_mut(c).copy_from_slice(&p.x);
+    }
     let (mut alpha, mut beta) = (Vec::with_capacity(max_steps), Vec::with_capacity(max_steps));
     let mut mw = vec![0.0; n];
     let mut w = start(n, seed);
-    orthogonalise(&mut w, &mut mw, m, locked.iter().map(|p| p.x.as_slice()));
-    let Some(q) = normalised(&w, &mut mw, m) else {
+    orthogonalise(&mut w, &mut mw, m, q.as_ref().subcols(0, held));
+    if !normalise(&mut w, &mut mw, m) {
         return Ok(Run {
             pairs: Vec::new(),
             steps: 0,
             estimate: None,
         });
-    };
-    basis.push(q);
+    }
+    q.col_as_slice_mut(held).copy_from_slice(&w);
+    let mut steps = 0;
     loop {
-        let j = basis.len() - 1;
+        let j = held + steps;
         // w = T q_j = (K − σM)⁻¹ M q_j
-        m.times(&basis[j], &mut w);
+        m.times(q.col_as_slice(j), &mut w);
         factor.solve_in_place(&mut w);
         if w.iter().any(|v| !v.is_finite()) {
             return Err(AnalysisError::NotFinite("the lowest modes"));
         }
         m.times(&w, &mut mw);
-        alpha.push(dot(&basis[j], &mw));
-        orthogonalise(&mut w, &mut mw, m, locked.iter().map(|p| p.x.as_slice()));
-        orthogonalise(&mut w, &mut mw, m, basis.iter().map(Vec::as_slice));
+        alpha.push(dot(q.col_as_slice(j), &mw));
+        orthogonalise(&mut w, &mut mw, m, q.as_ref().subcols(0, j + 1));
         m.times(&w, &mut mw);
         let b = dot(&w, &mw).max(0.0).sqrt();
-        let steps = j + 1;
-        // An invariant subspace (b tiny next to α) makes every Ritz pair exact.
+        steps += 1;
         let big = alpha.iter().fold(0.0f64, |s, a| s.max(a.abs()));
-        // (Written so that a NaN b also counts as the end.)
+        // An invariant subspace (b tiny next to α) makes every Ritz pair
+        // exact. (Written so that a NaN b also counts as the end.)
         let invariant = b.partial_cmp(&(1e-13 * big)) != Some(std::cmp::Ordering::Greater);
         if invariant || steps >= max_steps || steps.is_multiple_of(CHECK_EVERY) {
             let (theta, y) = ritz(&alpha, &beta)?;
@@ -90,11 +96,12 @@ pub(crate) fn run(
             let top = wanted.min(steps);
             let converged = (0..top).all(|r| residual(r) <= TOL * theta[r].abs());
             if converged || invariant || steps >= max_steps {
+                let basis = q.as_ref().subcols(held, steps);
                 let pairs = (0..top)
                     .filter(|&r| residual(r) <= TOL * theta[r].abs() && theta[r] > 0.0)
                     .map(|r| Pair {
                         lambda: sigma + 1.0 / theta[r],
-                        x: combine(&basis, y.col(r).iter().copied()),
+                        x: (basis * y.col(r)).iter().copied().collect(),
                     })
                     .collect();
                 let estimate = (theta[0] > 0.0).then(|| sigma + 1.0 / theta[0]);
@@ -107,7 +114,10 @@ pub(crate) fn run(
         }
         beta.push(b);
         let inv = 1.0 / b;
-        basis.push(w.iter().map(|v| v * inv).collect());
+        q.col_as_slice_mut(held + steps)
+            .iter_mut()
+            .zip(&w)
+            .for_each(|(x, v)| *x = v * inv);
     }
 }
 
@@ -130,37 +140,30 @@ fn ritz(alpha: &[f64], beta: &[f64]) -> Result<(Vec<f64>, Mat<f64>), AnalysisErr
     Ok((theta, y))
 }
 
-/// w ← w − Σ ⟨w, v⟩_M v over `vs`, twice ("twice is enough": Giraud et al.
-/// 2005); `mw` is scratch.
-fn orthogonalise<'a>(
-    w: &mut [f64],
-    mw: &mut [f64],
-    m: &Symmetric,
-    vs: impl Iterator<Item = &'a [f64]> + Clone,
-) {
+/// w ← w − V Vᵀ M w over the columns of `v`, twice ("twice is enough":
+/// Giraud et al. 2005); `mw` is scratch.
+fn orthogonalise(w: &mut [f64], mw: &mut [f64], m: &Symmetric, v: MatRef<'_, f64>) {
+    if v.ncols() == 0 {
+        return;
+    }
     for _ in 0..2 {
         m.times(w, mw);
-        let h: Vec<f64> = vs.clone().map(|v| dot(v, mw)).collect();
-        for (v, h) in vs.clone().zip(h) {
-            w.iter_mut().zip(v).for_each(|(a, b)| *a -= h * b);
-        }
+        let h = v.transpose() * ColRef::from_slice(mw);
+        let update = v * &h;
+        w.iter_mut().zip(update.iter()).for_each(|(a, b)| *a -= b);
     }
 }
 
-/// w / ‖w‖_M, or `None` when w is (numerically) zero.
-fn normalised(w: &[f64], mw: &mut [f64], m: &Symmetric) -> Option<Vec<f64>> {
+/// w ← w / ‖w‖_M; false when w is (numerically) zero.
+fn normalise(w: &mut [f64], mw: &mut [f64], m: &Symmetric) -> bool {
     m.times(w, mw);
     let norm = dot(w, mw).max(0.0).sqrt();
-    (norm > 0.0 && norm.is_finite()).then(|| w.iter().map(|v| v / norm).collect())
-}
-
-/// Σ yᵢ qᵢ.
-fn combine(basis: &[Vec<f64>], y: impl Iterator<Item = f64>) -> Vec<f64> {
-    let mut x = vec![0.0; basis[0].len()];
-    for (q, c) in basis.iter().zip(y) {
-        x.iter_mut().zip(q).for_each(|(a, b)| *a += c * b);
+    if norm > 0.0 && norm.is_finite() {
+        w.iter_mut().for_each(|v| *v /= norm);
+        true
+    } else {
+        false
     }
-    x
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

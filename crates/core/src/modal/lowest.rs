@@ -116,10 +116,11 @@ pub fn lowest_modes(sys: &SparseSystem, count: usize) -> Result<LowestModes, Ana
             let need = wanted - locked.len();
             let room = n - locked.len();
             let max_steps = ((4 * need).max(2 * need + 40) * budget).min(room);
-            if max_steps.saturating_add(locked.len()).saturating_mul(n) > MAX_BASIS_VALUES {
+            let columns = max_steps + locked.len() + 1;
+            if columns.saturating_mul(n) > MAX_BASIS_VALUES {
                 return Err(AnalysisError::TooLarge {
                     what: "the Lanczos basis",
-                    values: (max_steps + locked.len()).saturating_mul(n),
+                    values: columns.saturating_mul(n),
                     limit: MAX_BASIS_VALUES,
                 });
             }
