@@ -18,6 +18,7 @@ from ._results import FitResult as FitResult
 from ._results import SeatTestResult as SeatTestResult
 from ._results import ShockResult as ShockResult
 from ._results import FrequencyResponse as FrequencyResponse
+from ._results import LowestModes as LowestModes
 from ._results import Modes as Modes
 from ._results import StateSpace as StateSpace
 from ._results import TimeResponse as TimeResponse
@@ -37,6 +38,7 @@ __all__ = [
     "FrequencyResponse",
     "Model",
     "ModelError",
+    "LowestModes",
     "Modes",
     "StateSpace",
     "System",
@@ -124,6 +126,11 @@ class Model:
     def parameter_names(self) -> list[str]:
         """Every name ``with_parameters``, ``sweep`` and ``fit`` take: this file's, then
         each attached model's with its prefix (``occupant.k1z``)."""
+    def lowest_modes(self, count: int) -> LowestModes:
+        """The ``count`` lowest undamped modes, found sparse (shift-invert Lanczos,
+        checked by Sylvester's inertia) without dense matrices: for models of up to
+        200 000 coordinates. Raises ValueError (count below 1), ModelError,
+        AnalysisError (a count above the coordinates or 1000, a failed solution)."""
     def with_parameters(self, **values: float) -> Model:
         """A new model with parameters set by name (SI); a parameter defined from
         another follows it. An attached model's by prefix: ``**{"occupant.k1z": 1.3e5}``.

@@ -90,6 +90,32 @@ class Modes:
 
 
 @dataclass(eq=False)
+class LowestModes:
+    """The lowest undamped modes of a model found sparse
+    (``Model.lowest_modes``), ascending, as in :class:`Modes` without the
+    static mass (it needs every mode). ``count_below`` eigenvalues lie below
+    ``checked_below_rad2_s2`` by Sylvester's law of inertia, and all were
+    found; ``shift_rad2_s2`` is the Lanczos shift, ``steps`` its steps."""
+
+    frequency_hz: np.ndarray
+    omega_rad_s: np.ndarray
+    kind: List[str]
+    shapes: np.ndarray
+    energy_shares: np.ndarray
+    dominant: List[str]
+    effective_mass: Dict[str, np.ndarray]
+    coordinates: List[str]
+    residual: float
+    shift_rad2_s2: float
+    checked_below_rad2_s2: float
+    count_below: int
+    steps: int
+
+    def __len__(self) -> int:
+        return len(self.kind)
+
+
+@dataclass(eq=False)
 class DampedModes:
     """Poles of the state-space form, ascending in |λ| (1/s): for an
     ``"underdamped"`` pair the pole with positive imaginary part, its

@@ -221,6 +221,28 @@ impl PyModel {
         Ok(PySystem::new(sys, slf.clone().unbind()))
     }
 
+    /// The `count` lowest undamped modes, found sparse (shift-invert
+    /// Lanczos, checked by Sylvester's inertia) without assembling dense
+    /// matrices: for a model of up to 200 000 coordinates. Returns a
+    /// `bodyvib.LowestModes`.
+    ///
+    /// Raises ValueError for a count below 1, `bodyvib.ModelError` for an
+    /// invalid model, `bodyvib.AnalysisError` for a count above the
+    /// coordinates or 1000, or a solution that fails.
+    fn lowest_modes<'py>(&self, py: Python<'py>, count: i64) -> PyResult<Bound<'py, PyAny>> {
+        let Ok(count) = usize::try_from(count) else {
+            return Err(errors::value(format!(
+                "count {count}: give 1 or more lowest modes"
+            )));
+        };
+        let values = self.values(py)?;
+        let model = self.model.clone();
+        let sys = py
+            .detach(move || model.assemble_sparse_with(&values))
+            .map_err(|e| errors::model(py, &e))?;
+        crate::modes::lowest(py, sys, count)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Model({:?}, origin={:?}, parameters set: {})",

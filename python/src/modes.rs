@@ -14,49 +14,82 @@ pub fn undamped<'py>(py: Python<'py>, sys: &std::sync::Arc<System>) -> PyResult<
     let m = py
         .detach(move || undamped_modes(&s))
         .map_err(|e| errors::analysis(&e))?;
-    let n = sys.n();
+    let kw = mode_fields(py, &sys.coordinates, &sys.inputs, &m.modes)?;
+    let statics = PyDict::new(py);
+    for (j, u) in sys.inputs.iter().enumerate() {
+        statics.set_item(&u.name, or_nan(m.static_mass.get(j).copied().flatten()))?;
+    }
+    kw.set_item("static_mass", statics)?;
+    kw.set_item("residual", m.residual)?;
+    result(py, "Modes", &kw)
+}
+
+/// The lowest undamped modes of a model assembled sparse, as a
+/// `bodyvib.LowestModes`.
+pub fn lowest<'py>(
+    py: Python<'py>,
+    sys: bodyvib_core::system::SparseSystem,
+    count: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let sys = std::sync::Arc::new(sys);
+    let s = sys.clone();
+    let m = py
+        .detach(move || bodyvib_core::modal::lowest_modes(&s, count))
+        .map_err(|e| errors::analysis(&e))?;
+    let kw = mode_fields(py, &sys.coordinates, &sys.inputs, &m.modes)?;
+    kw.set_item("residual", m.residual)?;
+    kw.set_item("shift_rad2_s2", m.shift)?;
+    kw.set_item("checked_below_rad2_s2", m.checked_below)?;
+    kw.set_item("count_below", m.count_below)?;
+    kw.set_item("steps", m.steps)?;
+    result(py, "LowestModes", &kw)
+}
+
+/// The fields a mode list has in `Modes` and `LowestModes`.
+fn mode_fields<'py>(
+    py: Python<'py>,
+    coordinates: &[bodyvib_core::system::Coordinate],
+    inputs: &[bodyvib_core::system::Input],
+    modes: &[bodyvib_core::modal::Mode],
+) -> PyResult<Bound<'py, PyDict>> {
+    let n = coordinates.len();
     let kw = PyDict::new(py);
-    let names: Vec<String> = sys.coordinates.iter().map(|c| c.name.clone()).collect();
-    let inputs: Vec<String> = sys.inputs.iter().map(|u| u.name.clone()).collect();
+    let names: Vec<String> = coordinates.iter().map(|c| c.name.clone()).collect();
+    let inputs: Vec<String> = inputs.iter().map(|u| u.name.clone()).collect();
     kw.set_item(
         "frequency_hz",
-        floats(py, m.modes.iter().map(|x| x.frequency_hz).collect()),
+        floats(py, modes.iter().map(|x| x.frequency_hz).collect()),
     )?;
     kw.set_item(
         "omega_rad_s",
-        floats(py, m.modes.iter().map(|x| x.omega_rad_s).collect()),
+        floats(py, modes.iter().map(|x| x.omega_rad_s).collect()),
     )?;
     kw.set_item(
         "kind",
-        m.modes.iter().map(|x| x.kind.name()).collect::<Vec<_>>(),
+        modes.iter().map(|x| x.kind.name()).collect::<Vec<_>>(),
     )?;
-    let shapes: Vec<&[f64]> = m.modes.iter().map(|x| x.shape.as_slice()).collect();
+    let shapes: Vec<&[f64]> = modes.iter().map(|x| x.shape.as_slice()).collect();
     kw.set_item("shapes", columns(py, n, &shapes))?;
-    let shares: Vec<&[f64]> = m.modes.iter().map(|x| x.energy_shares.as_slice()).collect();
+    let shares: Vec<&[f64]> = modes.iter().map(|x| x.energy_shares.as_slice()).collect();
     kw.set_item("energy_shares", columns(py, n, &shares))?;
     kw.set_item(
         "dominant",
-        m.modes
+        modes
             .iter()
             .map(|x| names.get(x.dominant).cloned().unwrap_or_default())
             .collect::<Vec<_>>(),
     )?;
     let effective = PyDict::new(py);
-    let statics = PyDict::new(py);
     for (j, u) in inputs.iter().enumerate() {
-        let e: Vec<f64> = m
-            .modes
+        let e: Vec<f64> = modes
             .iter()
             .map(|x| or_nan(x.effective_mass.get(j).copied().flatten()))
             .collect();
         effective.set_item(u, floats(py, e))?;
-        statics.set_item(u, or_nan(m.static_mass.get(j).copied().flatten()))?;
     }
     kw.set_item("effective_mass", effective)?;
-    kw.set_item("static_mass", statics)?;
     kw.set_item("coordinates", names)?;
-    kw.set_item("residual", m.residual)?;
-    result(py, "Modes", &kw)
+    Ok(kw)
 }
 
 /// The damped modes as a `bodyvib.DampedModes`.

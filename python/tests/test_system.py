@@ -34,6 +34,27 @@ def test_modes_equal_scipy_eigh(system):
     assert abs(modes.omega_rad_s[0] - 2.724) < 1e-3
 
 
+def test_lowest_modes_found_sparse_equal_scipy_eigh(system):
+    model = bodyvib.Model.load("seated7")
+    low = model.lowest_modes(4)
+    w2, phi = scipy.linalg.eigh(system.K, system.M)
+    np.testing.assert_allclose(low.omega_rad_s, np.sqrt(w2[:4]), rtol=1e-9)
+    assert isinstance(low, bodyvib.LowestModes) and len(low) == 4
+    assert low.shapes.shape == (7, 4) and low.coordinates == system.coordinates
+    np.testing.assert_allclose(low.shapes.T @ system.M @ low.shapes, np.eye(4), atol=1e-9)
+    assert low.count_below >= 4 and low.checked_below_rad2_s2 > w2[3]
+    # Effective masses against the dense modes' (a second method).
+    np.testing.assert_allclose(low.effective_mass["seat"], system.modes().effective_mass["seat"][:4], rtol=1e-6, atol=1e-9)
+
+
+def test_lowest_modes_refuse_bad_counts():
+    model = bodyvib.Model.load("seated7")
+    with pytest.raises(ValueError, match="count -1: give 1 or more lowest modes"):
+        model.lowest_modes(-1)
+    with pytest.raises(bodyvib.AnalysisError, match="asked for 8 of the lowest modes: give 1 to 7"):
+        model.lowest_modes(8)
+
+
 def test_damped_modes_equal_numpy_eig_of_the_state_matrix(system):
     n = system.n
     minv = np.linalg.inv(system.M)
