@@ -230,10 +230,13 @@ impl PyModel {
     /// invalid model, `bodyvib.AnalysisError` for a count above the
     /// coordinates or 1000, or a solution that fails.
     fn lowest_modes<'py>(&self, py: Python<'py>, count: i64) -> PyResult<Bound<'py, PyAny>> {
-        let Ok(count) = usize::try_from(count) else {
-            return Err(errors::value(format!(
-                "count {count}: give 1 or more lowest modes"
-            )));
+        let count = match usize::try_from(count) {
+            Ok(c) if c >= 1 => c,
+            _ => {
+                return Err(errors::value(format!(
+                    "count {count}: give 1 or more lowest modes"
+                )));
+            }
         };
         let values = self.values(py)?;
         let model = self.model.clone();

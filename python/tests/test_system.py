@@ -49,8 +49,9 @@ def test_lowest_modes_found_sparse_equal_scipy_eigh(system):
 
 def test_lowest_modes_refuse_bad_counts():
     model = bodyvib.Model.load("seated7")
-    with pytest.raises(ValueError, match="count -1: give 1 or more lowest modes"):
-        model.lowest_modes(-1)
+    for count in (-1, 0):
+        with pytest.raises(ValueError, match=f"count {count}: give 1 or more lowest modes"):
+            model.lowest_modes(count)
     with pytest.raises(bodyvib.AnalysisError, match="asked for 8 of the lowest modes: give 1 to 7"):
         model.lowest_modes(8)
 

@@ -84,6 +84,27 @@ impl Model {
                 ModelErrorKind::TooManyCoordinates { count, limit },
             ));
         }
+        // Bodies and joints are linearised densely, and each output, input
+        // and nonlinear element keeps a row over every variable.
+        let (m, rows) = (self.composite_size().1, self.composite_rows());
+        let width = count + m;
+        if count > crate::model::attach::MAX_COORDINATES && self.composite_has_bodies() {
+            return Err(ModelError::new(
+                &self.origin,
+                ModelErrorKind::BodiesTooLarge {
+                    count,
+                    limit: crate::model::attach::MAX_COORDINATES,
+                },
+            ));
+        }
+        if rows.saturating_mul(width) > crate::terms::MAX_SPARSE_ENTRIES {
+            return Err(ModelError::new(
+                &self.origin,
+                ModelErrorKind::TooManyTerms {
+                    limit: crate::terms::MAX_SPARSE_ENTRIES,
+                },
+            ));
+        }
         let sys = self.assemble_raw::<SparseBlocks>(values)?;
         if [&sys.mass, &sys.damping, &sys.stiffness]
             .iter()
@@ -107,6 +128,20 @@ impl Model {
             ));
         }
         Ok(sys)
+    }
+
+    /// Outputs, inputs and nonlinear elements of the composite: the rows
+    /// over every variable it keeps.
+    fn composite_rows(&self) -> usize {
+        let own = self.outputs.len() + self.inputs.len() + self.nonlinear.len();
+        self.attachments
+            .iter()
+            .fold(own, |sum, a| sum.saturating_add(a.model.composite_rows()))
+    }
+
+    /// Whether the model or one it attaches has bodies and joints.
+    fn composite_has_bodies(&self) -> bool {
+        self.body_part.is_some() || self.attachments.iter().any(|a| a.model.composite_has_bodies())
     }
 
     /// Own entries and attachments, without the mass-matrix check (an

@@ -25,6 +25,15 @@ pub trait Terms: Clone + std::fmt::Debug {
     /// symmetric after products that round (i, j) and (j, i) apart.
     fn symmetrise(&mut self);
 
+    /// Whether a term was refused for a limit (only [`SparseBlocks`] has
+    /// one: [`MAX_SPARSE_ENTRIES`]).
+    fn overflowed(&self) -> bool {
+        false
+    }
+
+    /// Marks a term refused (an attached model's, carried to the composite).
+    fn set_overflowed(&mut self) {}
+
     /// Adds `weight·w wᵀ` where `w = [a; b]` over coordinates then inputs.
     fn add_square(&mut self, weight: f64, w: &[f64]) {
         let nonzero: Vec<(usize, f64)> = w
@@ -40,6 +49,9 @@ pub trait Terms: Clone + std::fmt::Debug {
     /// ascending in variable: an element's cost is its own size squared,
     /// not the model's.
     fn add_terms(&mut self, weight: f64, terms: &[(usize, f64)]) {
+        if self.overflowed() {
+            return;
+        }
         for &(i, wi) in terms.iter().filter(|t| t.1 != 0.0) {
             for &(j, wj) in terms.iter().filter(|t| t.1 != 0.0) {
                 // wi·wj first: exactly symmetric (products commute, chains do not).
@@ -92,7 +104,7 @@ impl Terms for Blocks {
     }
 }
 
-/// The most entries one [`SparseBlocks`] keeps (2^25, 800 MiB of
+/// The most entries one [`SparseBlocks`] keeps (2^25, 512 MiB of
 /// triplets): an expression over many motions adds the square of their
 /// count, so a small file could otherwise ask for more than any machine has.
 pub const MAX_SPARSE_ENTRIES: usize = 1 << 25;
@@ -117,11 +129,6 @@ impl SparseBlocks {
     /// Number of inputs.
     pub fn m(&self) -> usize {
         self.m
-    }
-
-    /// Whether an entry was refused for [`MAX_SPARSE_ENTRIES`].
-    pub fn overflowed(&self) -> bool {
-        self.overflowed
     }
 
     /// Number of triplets kept (duplicates counted).
@@ -184,7 +191,7 @@ impl Terms for SparseBlocks {
             self.overflowed = true;
             return;
         };
-        if self.entries.len() >= MAX_SPARSE_ENTRIES {
+        if self.overflowed || self.entries.len() >= MAX_SPARSE_ENTRIES {
             self.overflowed = true;
             return;
         }
@@ -200,6 +207,14 @@ impl Terms for SparseBlocks {
                 f(j, i, v);
             }
         }
+    }
+
+    fn overflowed(&self) -> bool {
+        self.overflowed
+    }
+
+    fn set_overflowed(&mut self) {
+        self.overflowed = true;
     }
 
     /// Triplets stay as added: the matrices are formed from one triangle

@@ -128,8 +128,11 @@ fn repeated_frequencies_are_all_found() {
     for (a, b) in low.modes.iter().zip(&dense.modes) {
         assert!(close(a.omega_squared, b.omega_squared, 1.0, 1e-9), "{} {}", a.omega_squared, b.omega_squared);
     }
-    // The seventh is the first of a triple: the count passes all three.
-    assert_eq!(low.count_below, 9);
+    // The seventh is the first of a triple: the count is taken below it,
+    // proving the six below found, and the seventh is an eigenpair of the
+    // triple's value.
+    assert_eq!(low.count_below, 6);
+    assert!(low.checked_below > low.modes[5].omega_squared && low.checked_below < low.modes[6].omega_squared);
     let f = |i: usize| low.modes[i].omega_squared;
     assert!(close(f(0), f(2), 1.0, 1e-9) && close(f(3), f(5), 1.0, 1e-9));
 }
@@ -216,4 +219,81 @@ fn a_basis_beyond_its_limit_is_refused_before_it_is_allocated() {
     let err = lowest_modes(&sys, MAX_LOWEST).unwrap_err();
     assert!(matches!(err, AnalysisError::TooLarge { what: "the Lanczos basis", .. }), "{err}");
     assert!(err.to_string().starts_with("the Lanczos basis would hold "), "{err}");
+}
+
+#[test]
+fn a_rigid_body_mode_is_found_against_the_largest_eigenvalue() {
+    // M = [[1, 1 − δ], [1 − δ, 1]], K = [[1, −1], [−1, 1]]: ω² = 0 (x₁ = x₂)
+    // and 2/δ. Kᵢᵢ/Mᵢᵢ = 1 is far below the largest; the rigid-body
+    // tolerance is relative to the largest, as the dense solver's.
+    let d = 1e-3;
+    let mut sys = two([1.0, 1.0]);
+    let (mut k, mut m) = (SparseBlocks::zeros(2, 1), SparseBlocks::zeros(2, 1));
+    for (i, j, kv, mv) in [(0, 0, 1.0, 1.0), (1, 1, 1.0, 1.0), (0, 1, -1.0, 1.0 - d), (1, 0, -1.0, 1.0 - d)] {
+        k.add(i, j, kv);
+        m.add(i, j, mv);
+    }
+    (sys.stiffness, sys.mass) = (k, m);
+    let low = lowest_modes(&sys, 2).unwrap();
+    assert_eq!(low.modes[0].kind, ModeKind::RigidBody);
+    assert!(close(low.modes[1].omega_squared, 2.0 / d, 0.0, 1e-9), "{}", low.modes[1].omega_squared);
+}
+
+#[test]
+fn sizes_that_disagree_are_refused() {
+    let mut sys = two([1.0, 1.0]);
+    sys.mass = SparseBlocks::zeros(3, 1);
+    let err = lowest_modes(&sys, 1).unwrap_err();
+    assert_eq!(err.to_string(), "the system's matrices have inconsistent sizes for the lowest modes");
+}
+
+/// A model of `n` unit masses on unit springs to the base, with `outputs`
+/// outputs.
+fn masses(n: usize, outputs: usize, extra: &str) -> String {
+    let mut t = String::from("format = \"bodyvib-model/1\"\ninputs = [{ name = \"seat\", symbol = \"u\" }]\ncoordinates = [\n");
+    for i in 0..n {
+        t += &format!("  {{ name = \"x{i}\" }},\n");
+    }
+    t += "]\ninertias = [\n";
+    for i in 0..n {
+        t += &format!("  {{ value = 1, motion = \"x{i}\" }},\n");
+    }
+    t += "]\nelements = [\n";
+    for i in 0..n {
+        t += &format!("  {{ stiffness = 1, stretch = \"x{i} - u\" }},\n");
+    }
+    t += "]\noutputs = [\n";
+    for i in 0..outputs {
+        t += &format!("  {{ name = \"y{i}\", motion = \"x{}\" }},\n", i % n);
+    }
+    t + "]\n" + extra
+}
+
+#[test]
+fn rows_over_every_variable_are_bounded_before_assembly() {
+    // 6000 outputs a row of 6001 variables: 3.6·10⁷ values, over 2²⁵.
+    let m = model(&masses(6000, 6000, ""));
+    let err = m.assemble_sparse().unwrap_err();
+    assert!(
+        err.to_string().ends_with("the model's terms need more than 33554432 entries for one matrix"),
+        "{err}"
+    );
+    // Without the outputs it is assembled, and three of its 6000 equal
+    // modes found (ω² = 1 six thousand times: none lies below them).
+    let low = lowest_modes(&model(&masses(6000, 1, "")).assemble_sparse().unwrap(), 3).unwrap();
+    assert!(low.modes.iter().all(|m| close(m.omega_squared, 1.0, 0.0, 1e-12)));
+    assert_eq!(low.count_below, 0);
+    assert!(low.checked_below < 1.0);
+}
+
+#[test]
+fn bodies_beyond_the_dense_limit_are_refused() {
+    let bodies = "gravity = 9.81\n[[bodies]]\nname = \"bob\"\nmass = 2.0\ninertia = 0.05\nat = [0, -0.8]\n\
+                  [[joints]]\nbodies = [\"ground\", \"bob\"]\nat = [0, 0]\nconstraint = \"pin\"\n";
+    let m = model(&masses(5001, 1, bodies));
+    let err = m.assemble_sparse().unwrap_err();
+    assert!(
+        err.to_string().contains("coordinates and bodies and joints, which are linearised densely: at most 5000"),
+        "{err}"
+    );
 }

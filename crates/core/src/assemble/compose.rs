@@ -147,6 +147,9 @@ impl Model {
             }
             let mu = a.scale;
             for (b, sb) in blocks.iter_mut().zip([&s.mass, &s.damping, &s.stiffness]) {
+                if sb.overflowed() {
+                    b.set_overflowed();
+                }
                 // Jᵀ (μ𝕄) J, entry by entry of 𝕄.
                 sb.for_each_entry(|r, c, v| {
                     let f = mu * v;

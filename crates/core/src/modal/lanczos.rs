@@ -166,13 +166,13 @@ fn normalise(w: &mut [f64], mw: &mut [f64], m: &Symmetric) -> bool {
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// A start vector with every component present, the same for a seed on
 /// every machine (a linear congruential sequence; Knuth's MMIX constants).
-fn start(n: usize, seed: u64) -> Vec<f64> {
+pub(crate) fn start(n: usize, seed: u64) -> Vec<f64> {
     let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
     (0..n)
         .map(|_| {

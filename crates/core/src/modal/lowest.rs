@@ -11,7 +11,8 @@
 //!    repeated eigenvalue's other copies are found.
 //! 3. Sylvester's law of inertia checks that none is missing: the number of
 //!    negative pivots of K − cM, for a point c between the last mode
-//!    returned and the next, equals the number of modes found below c.
+//!    returned and the next (or below the cluster of equal eigenvalues the
+//!    last ones belong to), equals the number of modes found below c.
 //!    More runs follow if it is larger.
 //!
 //! Each mode's residual ‖K x − ω² M x‖ / ((‖K‖ + |ω²|‖M‖)‖x‖) is checked
@@ -42,10 +43,12 @@ pub struct LowestModes {
     /// The shift σ the Lanczos runs used (rad²/s²).
     pub shift: f64,
     /// The point c (rad²/s²) below which Sylvester's inertia counted the
-    /// eigenvalues; it lies above the last mode returned.
+    /// eigenvalues: above the last mode returned, or, when the last modes
+    /// returned belong to a cluster of equal eigenvalues that goes on
+    /// beyond them, just below that cluster.
     pub checked_below: f64,
     /// Eigenvalues below [`LowestModes::checked_below`] by that count: every
-    /// one of them was found.
+    /// one of them was found (and is returned).
     pub count_below: usize,
     /// Lanczos steps taken in all runs.
     pub steps: usize,
@@ -85,21 +88,19 @@ pub fn lowest_modes(sys: &SparseSystem, count: usize) -> Result<LowestModes, Ana
             available: n.min(MAX_LOWEST),
         });
     }
+    let blocks = [&sys.mass, &sys.damping, &sys.stiffness];
+    if blocks.iter().any(|b| b.n() != n || b.m() != sys.m()) {
+        return Err(AnalysisError::InconsistentSizes("the lowest modes"));
+    }
     let mm = Symmetric::of(&sys.mass)?;
     let kk = Symmetric::of(&sys.stiffness)?;
     let pattern = Pattern::of(&kk, &mm)?;
     // M = M − 0·K: the same pattern, and proof that M is positive definite.
-    if pattern.cholesky(&mm, &kk, 0.0)?.is_none() {
+    let Some(mut mass) = pattern.cholesky(&mm, &kk, 0.0)? else {
         return Err(AnalysisError::MassNotPositiveDefinite);
-    }
-    // max Kᵢᵢ/Mᵢᵢ, a Rayleigh quotient: no more than the largest ω².
-    let scale = kk
-        .diagonal()
-        .iter()
-        .zip(mm.diagonal())
-        .map(|(k, m)| k / m)
-        .fold(0.0f64, f64::max);
-    let scale = if scale > 0.0 && scale.is_finite() { scale } else { 1.0 };
+    };
+    let scale = largest(&mut mass, &kk, &mm);
+    drop(mass);
     let (sigma, mut steps) = shift(&pattern, &kk, &mm, scale)?;
     let Some(mut factor) = pattern.cholesky(&kk, &mm, sigma)? else {
         return Err(AnalysisError::NoConvergence("the lowest modes (shift)"));
@@ -133,11 +134,17 @@ pub fn lowest_modes(sys: &SparseSystem, count: usize) -> Result<LowestModes, Ana
                 budget *= 2;
                 continue;
             }
-            locked.extend(run.pairs);
+            // Each λ as its Rayleigh quotient with K and M themselves: the
+            // Ritz value carries the solves' error (large next to a
+            // rigid-body mode), the quotient only its square.
+            locked.extend(run.pairs.into_iter().map(|mut p| {
+                p.lambda = rayleigh(&kk, &mm, &p.x);
+                p
+            }));
             continue;
         }
         locked.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
-        let (cut, below) = cut(&locked, count, scale);
+        let (cut, below) = cut(&locked, count, locked.len() >= n, scale);
         let Some(counted) = count_near(&pattern, &kk, &mm, cut, scale)? else {
             return Err(AnalysisError::NoConvergence("the count of the lowest modes"));
         };
@@ -151,6 +158,45 @@ pub fn lowest_modes(sys: &SparseSystem, count: usize) -> Result<LowestModes, Ana
         wanted = (wanted + counted - below).min(n);
     }
     Err(AnalysisError::NoConvergence("the lowest modes"))
+}
+
+/// An estimate from below of the largest |ω²|, the scale the rigid-body
+/// tolerance is relative to (as the dense modes' is to the largest): the
+/// larger of maxᵢ Kᵢᵢ/Mᵢᵢ and the Rayleigh quotient after 30 steps of
+/// power iteration on M⁻¹K (both are at most the largest).
+fn largest(mass: &mut super::pencil::Factor<'_>, kk: &Symmetric, mm: &Symmetric) -> f64 {
+    let diagonal = kk
+        .diagonal()
+        .iter()
+        .zip(mm.diagonal())
+        .map(|(k, m)| (k / m).abs())
+        .fold(0.0f64, f64::max);
+    let n = mm.n();
+    let (mut x, mut kx, mut mx) = (lanczos::start(n, 99), vec![0.0; n], vec![0.0; n]);
+    let mut quotient = 0.0f64;
+    for _ in 0..30 {
+        kk.times(&x, &mut kx);
+        mm.times(&x, &mut mx);
+        let (xkx, xmx) = (lanczos::dot(&x, &kx), lanczos::dot(&x, &mx));
+        quotient = quotient.max((xkx / xmx).abs());
+        mass.solve_in_place(&mut kx);
+        let norm = lanczos::dot(&kx, &kx).sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            break;
+        }
+        x.iter_mut().zip(&kx).for_each(|(a, b)| *a = b / norm);
+    }
+    let scale = diagonal.max(if quotient.is_finite() { quotient } else { 0.0 });
+    if scale > 0.0 && scale.is_finite() { scale } else { 1.0 }
+}
+
+/// xᵀKx / xᵀMx.
+fn rayleigh(kk: &Symmetric, mm: &Symmetric, x: &[f64]) -> f64 {
+    let mut y = vec![0.0; x.len()];
+    kk.times(x, &mut y);
+    let xkx = lanczos::dot(x, &y);
+    mm.times(x, &mut y);
+    xkx / lanczos::dot(x, &y)
 }
 
 /// A shift just below the lowest eigenvalue, and the pilot's steps.
@@ -180,6 +226,17 @@ fn shift(
     let Some(estimate) = pilot.estimate else {
         return Ok((sigma0, pilot.steps));
     };
+    // A rigid-body mode (ω² = 0 to rounding): a shift nearer zero would only
+    // make K − σM more nearly singular; 10⁻⁶ of the scale below keeps the
+    // rigid θ within 10⁶ of the elastic ones above that, so that the
+    // orthogonalisation does not cancel away their digits.
+    if estimate.abs() <= 1e-8 * scale {
+        let sigma = sigma0.min(-1e-6 * scale);
+        if pattern.cholesky(kk, mm, sigma)?.is_some() {
+            return Ok((sigma, pilot.steps));
+        }
+        return Ok((sigma0, pilot.steps));
+    }
     // The Ritz value is above the lowest eigenvalue; back off until K − σM
     // is positive definite.
     let mut sigma = sigma0 + 0.9 * (estimate - sigma0);
@@ -192,17 +249,29 @@ fn shift(
     Ok((sigma0, pilot.steps))
 }
 
-/// A point between the `count`-th eigenvalue found and the next distinct
-/// one, and how many found lie below it.
-fn cut(locked: &[Pair], count: usize, scale: f64) -> (f64, usize) {
+/// A point c at which the inertia count proves the `count` lowest found,
+/// and how many found lie below it: midway to the next distinct value found
+/// after the `count`-th; above the last when every mode is found; else (the
+/// `count`-th is one of equal values that go on past those found) midway
+/// below that cluster, whose members are then all eigenpairs of its value.
+fn cut(locked: &[Pair], count: usize, all: bool, scale: f64) -> (f64, usize) {
     let l: Vec<f64> = locked.iter().map(|p| p.lambda).collect();
     let apart = |a: f64, b: f64| b - a > 1e-8 * a.abs().max(b.abs()).max(1e-12 * scale);
-    let at = (count..l.len()).find(|&k| apart(l[k - 1], l[k]));
-    let c = match at {
-        Some(k) => 0.5 * (l[k - 1] + l[k]),
-        None => {
-            let last = l[l.len() - 1];
-            last + 1e-6 * last.abs().max(1e-6 * scale)
+    let margin = |v: f64| 1e-6 * v.abs().max(1e-6 * scale);
+    let last = count - 1;
+    let c = if count < l.len() && apart(l[last], l[count]) {
+        0.5 * (l[last] + l[count])
+    } else if all {
+        l[l.len() - 1] + margin(l[l.len() - 1])
+    } else {
+        let mut s = last;
+        while s > 0 && !apart(l[s - 1], l[s]) {
+            s -= 1;
+        }
+        if s > 0 {
+            0.5 * (l[s - 1] + l[s])
+        } else {
+            l[0] - margin(l[0])
         }
     };
     (c, l.iter().filter(|&&v| v < c).count())

@@ -9,7 +9,8 @@
 //! definite; a symmetric permutation keeps the inertia).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::SupernodalThreshold;
+use faer::perm::PermRef;
+use faer::sparse::linalg::{SupernodalThreshold, amd};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
@@ -122,26 +123,45 @@ impl Pattern {
     /// [`MAX_FACTOR_VALUES`] values.
     pub(crate) fn of(k: &Symmetric, m: &Symmetric) -> Result<Self, AnalysisError> {
         let a = shifted(k, m, 1.0)?;
+        let n = a.ncols();
+        let too_large = |values: usize| AnalysisError::TooLarge {
+            what: "the factor of K − σM",
+            values,
+            limit: MAX_FACTOR_VALUES,
+        };
+        // The ordering first: AMD counts the factor's entries for it in
+        // memory of the pattern's size, before the symbolic factorisation
+        // allocates them.
+        let (mut fwd, mut inv) = (vec![0usize; n], vec![0usize; n]);
+        let nnz = a.compute_nnz();
+        let mut buf = MemBuffer::try_new(amd::order_maybe_unsorted_scratch::<usize>(n, nnz))
+            .map_err(|_| too_large(nnz))?;
+        let flops = amd::order_maybe_unsorted(
+            &mut fwd,
+            &mut inv,
+            a.symbolic(),
+            amd::Control::default(),
+            MemStack::new(&mut buf),
+        )
+        .map_err(|_| too_large(nnz))?;
+        drop(buf);
+        let counted = flops.n_div + n as f64;
+        // (A NaN count is refused too.)
+        if counted.is_nan() || counted > MAX_FACTOR_VALUES as f64 {
+            return Err(too_large(counted.min(usize::MAX as f64) as usize));
+        }
         let symbolic = factorize_symbolic_cholesky(
             a.symbolic(),
             Side::Lower,
-            SymmetricOrdering::Amd,
+            SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n)),
             CholeskySymbolicParams {
                 supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
                 ..Default::default()
             },
         )
-        .map_err(|_| AnalysisError::TooLarge {
-            what: "the factor of K − σM",
-            values: usize::MAX,
-            limit: MAX_FACTOR_VALUES,
-        })?;
+        .map_err(|_| too_large(counted as usize))?;
         if symbolic.len_val() > MAX_FACTOR_VALUES {
-            return Err(AnalysisError::TooLarge {
-                what: "the factor of K − σM",
-                values: symbolic.len_val(),
-                limit: MAX_FACTOR_VALUES,
-            });
+            return Err(too_large(symbolic.len_val()));
         }
         Ok(Pattern { symbolic })
     }

@@ -78,6 +78,18 @@ pub enum ModelErrorKind {
         /// The limit.
         limit: usize,
     },
+    /// A model with bodies and joints beyond [`super::attach::MAX_COORDINATES`]
+    /// assembled sparse: bodies are linearised densely.
+    #[error(
+        "the model has {count} coordinates and bodies and joints, which are linearised \
+         densely: at most {limit}"
+    )]
+    BodiesTooLarge {
+        /// Coordinates of the model with its attachments.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// More triplets for one kind of term than
     /// [`crate::terms::MAX_SPARSE_ENTRIES`].
     #[error("the model's terms need more than {limit} entries for one matrix")]
