@@ -20,7 +20,7 @@
 
 use super::lanczos::{self, Pair};
 use super::pencil::{Pattern, Symmetric};
-use super::undamped::{Mode, ModeKind, classify};
+use super::undamped::{Mode, ModeKind, measure};
 use crate::error::AnalysisError;
 use crate::system::SparseSystem;
 
@@ -334,46 +334,17 @@ fn modes(
         shape.iter_mut().for_each(|v| *v /= norm);
         mx.iter_mut().for_each(|v| *v /= norm);
         kx.iter_mut().for_each(|v| *v /= norm);
-        let shares: Vec<f64> = shape.iter().zip(&mx).map(|(a, b)| a * b).collect();
-        let dominant = (0..n).fold(0, |best, i| if shares[i] > shares[best] { i } else { best });
-        if shape[dominant] < 0.0 {
-            shape.iter_mut().for_each(|v| *v = -*v);
-        }
-        let xnorm = shape.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let res = kx
-            .iter()
-            .zip(&mx)
-            .map(|(a, b)| (a - lambda * b).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        let denom = (norm_k + lambda.abs() * norm_m) * xnorm;
-        if denom > 0.0 {
-            residual = residual.max(res / denom);
-        }
-        let kind = classify(lambda, scale);
-        let omega = if kind == ModeKind::RigidBody {
-            0.0
-        } else {
-            lambda.abs().sqrt()
-        };
-        let effective_mass = inputs
+        let (mut mode, res) = measure(lambda, shape, &mx, &kx, (norm_k, norm_m), scale);
+        residual = residual.max(res);
+        mode.effective_mass = inputs
             .iter()
             .map(|(mq, kq)| {
-                (kind != ModeKind::RigidBody)
-                    .then(|| dot(&shape, mq) - dot(&shape, kq) / lambda)
+                (mode.kind != ModeKind::RigidBody)
+                    .then(|| dot(&mode.shape, mq) - dot(&mode.shape, kq) / lambda)
                     .map(|g| g * g)
             })
             .collect();
-        modes.push(Mode {
-            kind,
-            omega_squared: lambda,
-            omega_rad_s: omega,
-            frequency_hz: omega / (2.0 * std::f64::consts::PI),
-            shape,
-            energy_shares: shares,
-            dominant,
-            effective_mass,
-        });
+        modes.push(mode);
     }
     // Refined values of a near-double pair may swap.
     modes.sort_by(|a, b| a.omega_squared.total_cmp(&b.omega_squared));

@@ -165,43 +165,15 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
     let mut residual = 0.0f64;
     let mut modes = Vec::with_capacity(n);
     for (r, &lambda) in lambdas.iter().enumerate() {
-        let mut shape: Vec<f64> = shapes.col(r).iter().copied().collect();
-        let (mx, kx) = (mxs.col(r), kxs.col(r));
-        let shares: Vec<f64> = shape.iter().zip(mx.iter()).map(|(a, b)| a * b).collect();
-        let dominant = argmax(&shares);
-        if shape[dominant] < 0.0 {
-            shape.iter_mut().for_each(|v| *v = -*v);
-        }
-        let xnorm = shape.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let res = kx
-            .iter()
-            .zip(mx.iter())
-            .map(|(a, b)| (a - lambda * b).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        let denom = (norm_k + lambda.abs() * norm_m) * xnorm;
-        if denom > 0.0 {
-            residual = residual.max(res / denom);
-        }
-        let kind = classify(lambda, scale);
-        let omega = if kind == ModeKind::RigidBody {
-            0.0
-        } else {
-            lambda.abs().sqrt()
-        };
-        let effective_mass = (0..sys.m())
-            .map(|j| participation(sys, &shape, lambda, kind, j).map(|g| g * g))
+        let shape: Vec<f64> = shapes.col(r).iter().copied().collect();
+        let mx: Vec<f64> = mxs.col(r).iter().copied().collect();
+        let kx: Vec<f64> = kxs.col(r).iter().copied().collect();
+        let (mut mode, res) = measure(lambda, shape, &mx, &kx, (norm_k, norm_m), scale);
+        residual = residual.max(res);
+        mode.effective_mass = (0..sys.m())
+            .map(|j| participation(sys, &mode.shape, lambda, mode.kind, j).map(|g| g * g))
             .collect();
-        modes.push(Mode {
-            kind,
-            omega_squared: lambda,
-            omega_rad_s: omega,
-            frequency_hz: omega / (2.0 * std::f64::consts::PI),
-            shape,
-            energy_shares: shares,
-            dominant,
-            effective_mass,
-        });
+        modes.push(mode);
     }
     if residual > 1e-8 {
         return Err(AnalysisError::Inaccurate {
@@ -218,6 +190,52 @@ pub fn undamped_modes(sys: &System) -> Result<Modes, AnalysisError> {
         static_mass,
         residual,
     })
+}
+
+/// A mode of eigenvalue `lambda` (rad²/s²), mass-normalised `shape` and
+/// its products `mx` = M x and `kx` = K x: the energy shares, the dominant
+/// coordinate (the shape signed so that it is positive there), the kind and
+/// ω; with its relative residual ‖K x − λ M x‖ / ((‖K‖ + |λ|‖M‖)‖x‖) for
+/// `norms` = (‖K‖, ‖M‖). The effective masses are left to the caller.
+pub(crate) fn measure(
+    lambda: f64,
+    mut shape: Vec<f64>,
+    mx: &[f64],
+    kx: &[f64],
+    (norm_k, norm_m): (f64, f64),
+    scale: f64,
+) -> (Mode, f64) {
+    let shares: Vec<f64> = shape.iter().zip(mx).map(|(a, b)| a * b).collect();
+    let dominant = argmax(&shares);
+    if shape[dominant] < 0.0 {
+        shape.iter_mut().for_each(|v| *v = -*v);
+    }
+    let xnorm = shape.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let res = kx
+        .iter()
+        .zip(mx)
+        .map(|(a, b)| (a - lambda * b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let denom = (norm_k + lambda.abs() * norm_m) * xnorm;
+    let residual = if denom > 0.0 { res / denom } else { 0.0 };
+    let kind = classify(lambda, scale);
+    let omega = if kind == ModeKind::RigidBody {
+        0.0
+    } else {
+        lambda.abs().sqrt()
+    };
+    let mode = Mode {
+        kind,
+        omega_squared: lambda,
+        omega_rad_s: omega,
+        frequency_hz: omega / (2.0 * std::f64::consts::PI),
+        shape,
+        energy_shares: shares,
+        dominant,
+        effective_mass: Vec::new(),
+    };
+    (mode, residual)
 }
 
 /// Relative size of ω² (to the largest) below which a mode counts as rigid.
