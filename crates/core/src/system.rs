@@ -154,7 +154,6 @@ impl<B> System<B> {
             })
         }
     }
-
 }
 
 impl System {

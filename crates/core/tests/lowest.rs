@@ -69,10 +69,20 @@ fn the_lowest_twenty_agree_with_the_dense_solver() {
     assert!(low.count_below >= 20 && low.checked_below > low.modes[19].omega_squared);
     assert!(low.residual < 1e-10, "{}", low.residual);
     for (a, b) in low.modes.iter().zip(&dense.modes) {
-        assert!(close(a.omega_squared, b.omega_squared, 1.0, 1e-9), "{} {}", a.omega_squared, b.omega_squared);
+        assert!(
+            close(a.omega_squared, b.omega_squared, 1.0, 1e-9),
+            "{} {}",
+            a.omega_squared,
+            b.omega_squared
+        );
         // Shapes alike up to rounding (both mass-normalised, both signed by
         // the dominant coordinate).
-        let d = a.shape.iter().zip(&b.shape).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let d = a
+            .shape
+            .iter()
+            .zip(&b.shape)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
         assert!(d < 1e-6, "shape differs by {d}");
         let (ea, eb) = (a.effective_mass[0].unwrap(), b.effective_mass[0].unwrap());
         // Against the model's 300-odd kg.
@@ -96,14 +106,22 @@ fn a_uniform_chain_has_its_closed_form() {
     }
     t += "]\nelements = [\n  { stiffness = 1e4, stretch = \"x0 - u\" },\n";
     for i in 1..n {
-        t += &format!("  {{ stiffness = {k}, stretch = \"x{i} - x{}\" }},\n", i - 1);
+        t += &format!(
+            "  {{ stiffness = {k}, stretch = \"x{i} - x{}\" }},\n",
+            i - 1
+        );
     }
     t += "]\n";
     let low = lowest_modes(&model(&t).assemble_sparse().unwrap(), 12).unwrap();
     for (j, mode) in low.modes.iter().enumerate() {
         let angle = (2 * j + 1) as f64 * std::f64::consts::PI / (2.0 * (2 * n + 1) as f64);
         let exact = 4.0 * k / mass * angle.sin().powi(2);
-        assert!(close(mode.omega_squared, exact, 0.0, 1e-9), "mode {}: {} against {exact}", j + 1, mode.omega_squared);
+        assert!(
+            close(mode.omega_squared, exact, 0.0, 1e-9),
+            "mode {}: {} against {exact}",
+            j + 1,
+            mode.omega_squared
+        );
         assert_eq!(mode.kind, ModeKind::Elastic);
     }
     // Shapes sin(i·θ_j), θ_j = (2j − 1)π/(2n + 1), i = 1…n, give the
@@ -111,9 +129,14 @@ fn a_uniform_chain_has_its_closed_form() {
     for (j, mode) in low.modes.iter().enumerate() {
         let theta = (2 * j + 1) as f64 * std::f64::consts::PI / (2 * n + 1) as f64;
         let s: Vec<f64> = (1..=n).map(|i| (i as f64 * theta).sin()).collect();
-        let exact = (mass * s.iter().sum::<f64>()).powi(2) / (mass * s.iter().map(|v| v * v).sum::<f64>());
+        let exact =
+            (mass * s.iter().sum::<f64>()).powi(2) / (mass * s.iter().map(|v| v * v).sum::<f64>());
         let found = mode.effective_mass[0].unwrap();
-        assert!((found / exact - 1.0).abs() < 1e-8, "mode {}: {found} against {exact}", j + 1);
+        assert!(
+            (found / exact - 1.0).abs() < 1e-8,
+            "mode {}: {found} against {exact}",
+            j + 1
+        );
     }
 }
 
@@ -126,13 +149,21 @@ fn repeated_frequencies_are_all_found() {
     let dense = undamped_modes(&m.assemble().unwrap()).unwrap();
     let low = lowest_modes(&m.assemble_sparse().unwrap(), 7).unwrap();
     for (a, b) in low.modes.iter().zip(&dense.modes) {
-        assert!(close(a.omega_squared, b.omega_squared, 1.0, 1e-9), "{} {}", a.omega_squared, b.omega_squared);
+        assert!(
+            close(a.omega_squared, b.omega_squared, 1.0, 1e-9),
+            "{} {}",
+            a.omega_squared,
+            b.omega_squared
+        );
     }
     // The seventh is the first of a triple: the count is taken below it,
     // proving the six below found, and the seventh is an eigenpair of the
     // triple's value.
     assert_eq!(low.count_below, 6);
-    assert!(low.checked_below > low.modes[5].omega_squared && low.checked_below < low.modes[6].omega_squared);
+    assert!(
+        low.checked_below > low.modes[5].omega_squared
+            && low.checked_below < low.modes[6].omega_squared
+    );
     let f = |i: usize| low.modes[i].omega_squared;
     assert!(close(f(0), f(2), 1.0, 1e-9) && close(f(3), f(5), 1.0, 1e-9));
 }
@@ -148,7 +179,12 @@ fn a_free_chain_has_a_rigid_body_mode() {
     assert_eq!(low.modes[0].effective_mass[0], None);
     assert!(low.shift < 0.0);
     for (a, b) in low.modes.iter().zip(&dense.modes).skip(1) {
-        assert!(close(a.omega_squared, b.omega_squared, 1.0, 1e-9), "{} {}", a.omega_squared, b.omega_squared);
+        assert!(
+            close(a.omega_squared, b.omega_squared, 1.0, 1e-9),
+            "{} {}",
+            a.omega_squared,
+            b.omega_squared
+        );
     }
 }
 
@@ -184,14 +220,20 @@ fn bad_counts_and_masses_are_refused_with_their_messages() {
     let sys = model(&chains(10, 1, false)).assemble_sparse().unwrap();
     for count in [0, 11] {
         let err = lowest_modes(&sys, count).unwrap_err();
-        assert!(matches!(err, AnalysisError::BadModeCount { available: 10, .. }));
+        assert!(matches!(
+            err,
+            AnalysisError::BadModeCount { available: 10, .. }
+        ));
         assert_eq!(
             err.to_string(),
             format!("asked for {count} of the lowest modes: give 1 to 10")
         );
     }
     let err = lowest_modes(&two([1.0, -1.0]), 1).unwrap_err();
-    assert!(matches!(err, AnalysisError::MassNotPositiveDefinite), "{err}");
+    assert!(
+        matches!(err, AnalysisError::MassNotPositiveDefinite),
+        "{err}"
+    );
     const { assert!(MAX_LOWEST >= 20) };
 }
 
@@ -217,8 +259,20 @@ fn a_basis_beyond_its_limit_is_refused_before_it_is_allocated() {
     sys.outputs.clear();
     (sys.stiffness, sys.mass, sys.damping) = (k, m, SparseBlocks::zeros(n, 0));
     let err = lowest_modes(&sys, MAX_LOWEST).unwrap_err();
-    assert!(matches!(err, AnalysisError::TooLarge { what: "the Lanczos basis", .. }), "{err}");
-    assert!(err.to_string().starts_with("the Lanczos basis would hold "), "{err}");
+    assert!(
+        matches!(
+            err,
+            AnalysisError::TooLarge {
+                what: "the Lanczos basis",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    assert!(
+        err.to_string().starts_with("the Lanczos basis would hold "),
+        "{err}"
+    );
 }
 
 #[test]
@@ -229,14 +283,23 @@ fn a_rigid_body_mode_is_found_against_the_largest_eigenvalue() {
     let d = 1e-3;
     let mut sys = two([1.0, 1.0]);
     let (mut k, mut m) = (SparseBlocks::zeros(2, 1), SparseBlocks::zeros(2, 1));
-    for (i, j, kv, mv) in [(0, 0, 1.0, 1.0), (1, 1, 1.0, 1.0), (0, 1, -1.0, 1.0 - d), (1, 0, -1.0, 1.0 - d)] {
+    for (i, j, kv, mv) in [
+        (0, 0, 1.0, 1.0),
+        (1, 1, 1.0, 1.0),
+        (0, 1, -1.0, 1.0 - d),
+        (1, 0, -1.0, 1.0 - d),
+    ] {
         k.add(i, j, kv);
         m.add(i, j, mv);
     }
     (sys.stiffness, sys.mass) = (k, m);
     let low = lowest_modes(&sys, 2).unwrap();
     assert_eq!(low.modes[0].kind, ModeKind::RigidBody);
-    assert!(close(low.modes[1].omega_squared, 2.0 / d, 0.0, 1e-9), "{}", low.modes[1].omega_squared);
+    assert!(
+        close(low.modes[1].omega_squared, 2.0 / d, 0.0, 1e-9),
+        "{}",
+        low.modes[1].omega_squared
+    );
 }
 
 #[test]
@@ -244,13 +307,18 @@ fn sizes_that_disagree_are_refused() {
     let mut sys = two([1.0, 1.0]);
     sys.mass = SparseBlocks::zeros(3, 1);
     let err = lowest_modes(&sys, 1).unwrap_err();
-    assert_eq!(err.to_string(), "the system's matrices have inconsistent sizes for the lowest modes");
+    assert_eq!(
+        err.to_string(),
+        "the system's matrices have inconsistent sizes for the lowest modes"
+    );
 }
 
 /// A model of `n` unit masses on unit springs to the base, with `outputs`
 /// outputs.
 fn masses(n: usize, outputs: usize, extra: &str) -> String {
-    let mut t = String::from("format = \"bodyvib-model/1\"\ninputs = [{ name = \"seat\", symbol = \"u\" }]\ncoordinates = [\n");
+    let mut t = String::from(
+        "format = \"bodyvib-model/1\"\ninputs = [{ name = \"seat\", symbol = \"u\" }]\ncoordinates = [\n",
+    );
     for i in 0..n {
         t += &format!("  {{ name = \"x{i}\" }},\n");
     }
@@ -275,13 +343,18 @@ fn rows_over_every_variable_are_bounded_before_assembly() {
     let m = model(&masses(6000, 6000, ""));
     let err = m.assemble_sparse().unwrap_err();
     assert!(
-        err.to_string().ends_with("the model's terms need more than 33554432 entries for one matrix"),
+        err.to_string()
+            .ends_with("the model's terms need more than 33554432 entries for one matrix"),
         "{err}"
     );
     // Without the outputs it is assembled, and three of its 6000 equal
     // modes found (ω² = 1 six thousand times: none lies below them).
     let low = lowest_modes(&model(&masses(6000, 1, "")).assemble_sparse().unwrap(), 3).unwrap();
-    assert!(low.modes.iter().all(|m| close(m.omega_squared, 1.0, 0.0, 1e-12)));
+    assert!(
+        low.modes
+            .iter()
+            .all(|m| close(m.omega_squared, 1.0, 0.0, 1e-12))
+    );
     assert_eq!(low.count_below, 0);
     assert!(low.checked_below < 1.0);
 }
@@ -293,7 +366,9 @@ fn bodies_beyond_the_dense_limit_are_refused() {
     let m = model(&masses(5001, 1, bodies));
     let err = m.assemble_sparse().unwrap_err();
     assert!(
-        err.to_string().contains("coordinates and bodies and joints, which are linearised densely: at most 5000"),
+        err.to_string().contains(
+            "coordinates and bodies and joints, which are linearised densely: at most 5000"
+        ),
         "{err}"
     );
 }

@@ -100,10 +100,16 @@ fn the_lowest_modes_sparse_are_the_dense_ones() {
     assert_eq!(sparse["method"], "shift-invert Lanczos");
     assert!(sparse["count_below"].as_u64().unwrap() >= 6);
     assert!(sparse["residual"].as_f64().unwrap() < 1e-10);
-    let (d, s) = (dense["modes"].as_array().unwrap(), sparse["modes"].as_array().unwrap());
+    let (d, s) = (
+        dense["modes"].as_array().unwrap(),
+        sparse["modes"].as_array().unwrap(),
+    );
     assert_eq!(s.len(), 6);
     for (a, b) in s.iter().zip(d) {
-        let (fa, fb) = (a["frequency_hz"].as_f64().unwrap(), b["frequency_hz"].as_f64().unwrap());
+        let (fa, fb) = (
+            a["frequency_hz"].as_f64().unwrap(),
+            b["frequency_hz"].as_f64().unwrap(),
+        );
         assert!((fa / fb - 1.0).abs() < 1e-9, "{fa} {fb}");
         assert_eq!(a["dominant"], b["dominant"]);
         let (ea, eb) = (
@@ -114,8 +120,13 @@ fn the_lowest_modes_sparse_are_the_dense_ones() {
     }
     let table = bodyvib(&["modes", path, "--lowest", "2"]).ok().to_string();
     assert!(table.contains("the 2 lowest undamped modes"), "{table}");
-    assert!(table.contains("by Sylvester's inertia, and the runs found them all"), "{table}");
-    let csv = bodyvib(&["modes", path, "--lowest", "2", "--format", "csv"]).ok().to_string();
+    assert!(
+        table.contains("by Sylvester's inertia, and the runs found them all"),
+        "{table}"
+    );
+    let csv = bodyvib(&["modes", path, "--lowest", "2", "--format", "csv"])
+        .ok()
+        .to_string();
     assert_eq!(csv.lines().count(), 3, "{csv}");
 }
 

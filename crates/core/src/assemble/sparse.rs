@@ -104,6 +104,10 @@ impl Model {
 
     /// Whether the model or one it attaches has bodies and joints.
     fn composite_has_bodies(&self) -> bool {
-        self.body_part.is_some() || self.attachments.iter().any(|a| a.model.composite_has_bodies())
+        self.body_part.is_some()
+            || self
+                .attachments
+                .iter()
+                .any(|a| a.model.composite_has_bodies())
     }
 }

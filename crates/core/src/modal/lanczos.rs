@@ -91,7 +91,13 @@ pub(crate) fn run(
         let invariant = b.partial_cmp(&(1e-13 * big)) != Some(std::cmp::Ordering::Greater);
         if invariant || steps >= max_steps || steps.is_multiple_of(CHECK_EVERY) {
             let (theta, y) = ritz(&alpha, &beta)?;
-            let residual = |r: usize| if invariant { 0.0 } else { (b * y[(steps - 1, r)]).abs() };
+            let residual = |r: usize| {
+                if invariant {
+                    0.0
+                } else {
+                    (b * y[(steps - 1, r)]).abs()
+                }
+            };
             // θ descending: the largest first.
             let top = wanted.min(steps);
             let converged = (0..top).all(|r| residual(r) <= TOL * theta[r].abs());

@@ -146,13 +146,19 @@ pub fn lowest_modes(sys: &SparseSystem, count: usize) -> Result<LowestModes, Ana
         locked.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
         let (cut, below) = cut(&locked, count, locked.len() >= n, scale);
         let Some(counted) = count_near(&pattern, &kk, &mm, cut, scale)? else {
-            return Err(AnalysisError::NoConvergence("the count of the lowest modes"));
+            return Err(AnalysisError::NoConvergence(
+                "the count of the lowest modes",
+            ));
         };
         if counted == below {
-            return modes(sys, &kk, &mm, locked, count, scale, sigma, cut, counted, steps);
+            return modes(
+                sys, &kk, &mm, locked, count, scale, sigma, cut, counted, steps,
+            );
         }
         if counted < below || wanted >= n {
-            return Err(AnalysisError::NoConvergence("the lowest modes (the count disagrees)"));
+            return Err(AnalysisError::NoConvergence(
+                "the lowest modes (the count disagrees)",
+            ));
         }
         // Missed: as many more as the inertia says.
         wanted = (wanted + counted - below).min(n);
@@ -187,7 +193,11 @@ fn largest(mass: &mut super::pencil::Factor<'_>, kk: &Symmetric, mm: &Symmetric)
         x.iter_mut().zip(&kx).for_each(|(a, b)| *a = b / norm);
     }
     let scale = diagonal.max(if quotient.is_finite() { quotient } else { 0.0 });
-    if scale > 0.0 && scale.is_finite() { scale } else { 1.0 }
+    if scale > 0.0 && scale.is_finite() {
+        scale
+    } else {
+        1.0
+    }
 }
 
 /// xᵀKx / xᵀMx.
@@ -219,7 +229,9 @@ fn shift(
         sigma0 *= 10.0;
     }
     let Some(mut factor) = factor else {
-        return Err(AnalysisError::NoConvergence("the lowest modes (no shift below them)"));
+        return Err(AnalysisError::NoConvergence(
+            "the lowest modes (no shift below them)",
+        ));
     };
     let n = mm.n();
     let pilot = lanczos::run(&mut factor, mm, sigma0, &[], 1, n.min(24), 1)?;

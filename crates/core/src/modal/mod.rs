@@ -12,10 +12,10 @@ pub(crate) mod state;
 mod undamped;
 
 pub use damped::{DampedMode, DampedModes, damped_modes};
+pub use lowest::{LowestModes, lowest_modes};
 pub use passive::{Passivity, passivity};
+pub use pencil::MAX_FACTOR_VALUES;
 pub use report::{LowestReport, ModalReport, NamedMode};
 pub use state::{Solver, StateEigen, state_eigen, state_matrix};
-pub use lowest::{LowestModes, lowest_modes};
-pub use pencil::MAX_FACTOR_VALUES;
 pub use undamped::{Mode, ModeKind, Modes, undamped_modes};
 pub(crate) use undamped::{classify, frobenius, mass_factor};

@@ -9,13 +9,13 @@
 //! definite; a symmetric permutation keeps the inertia).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::perm::PermRef;
-use faer::sparse::linalg::{SupernodalThreshold, amd};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
+use faer::sparse::linalg::{SupernodalThreshold, amd};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -101,10 +101,18 @@ impl Symmetric {
 
 /// K − σM, lower triangle, with the pattern of K and M both (so every
 /// shift shares one symbolic factorisation).
-fn shifted(k: &Symmetric, m: &Symmetric, sigma: f64) -> Result<SparseColMat<usize, f64>, AnalysisError> {
+fn shifted(
+    k: &Symmetric,
+    m: &Symmetric,
+    sigma: f64,
+) -> Result<SparseColMat<usize, f64>, AnalysisError> {
     let n = k.full.nrows();
     let mut t = k.lower.clone();
-    t.extend(m.lower.iter().map(|e| Triplet::new(e.row, e.col, -sigma * e.val)));
+    t.extend(
+        m.lower
+            .iter()
+            .map(|e| Triplet::new(e.row, e.col, -sigma * e.val)),
+    );
     SparseColMat::try_new_from_triplets(n, n, &t)
         .map_err(|_| AnalysisError::InconsistentSizes("the sparse matrices"))
 }
@@ -233,7 +241,9 @@ impl Pattern {
             )
             .is_ok();
         let SymbolicCholeskyRaw::Simplicial(s) = self.symbolic.raw() else {
-            return Err(AnalysisError::NoConvergence("the count of modes (no simplicial factor)"));
+            return Err(AnalysisError::NoConvergence(
+                "the count of modes (no simplicial factor)",
+            ));
         };
         if !ok {
             return Ok(None);
