@@ -1,7 +1,7 @@
 //! Lagrange's equations applied to the energies of a [`Model`]: the matrices of
 //! a [`System`].
 
-use crate::expr::LinearForm;
+use crate::expr::{LinearForm, SparseForm};
 use crate::model::{Field, Model, ModelError, ModelErrorKind, OutputTarget, ParameterValues};
 use crate::system::{Blocks, OutputMap, System};
 use crate::terms::Terms;
@@ -80,22 +80,8 @@ impl Model {
             }
             Ok(v)
         };
-        let motion = |field: &Field| -> Result<LinearForm, ModelError> {
-            let f = field
-                .expr
-                .eval_linear(&field.text, n + m, &lookup)
-                .map_err(|e| self.field_error(field, e.offset(), e.into()))?;
-            if f.constant != 0.0 {
-                return Err(self.field_error(field, 0, ModelErrorKind::ConstantTerm(f.constant)));
-            }
-            if !f.has_motion() {
-                return Err(self.field_error(field, 0, ModelErrorKind::NoMotion));
-            }
-            Ok(f)
-        };
-
-        // The motion of an inertia or element, as its terms.
-        let terms = |field: &Field| -> Result<Vec<(usize, f64)>, ModelError> {
+        // A motion: linear, without a constant, not zero.
+        let sparse_motion = |field: &Field| -> Result<SparseForm, ModelError> {
             let f = field
                 .expr
                 .eval_sparse(&field.text, n + m, &lookup)
@@ -106,8 +92,12 @@ impl Model {
             if !f.has_motion() {
                 return Err(self.field_error(field, 0, ModelErrorKind::NoMotion));
             }
-            Ok(f.terms)
+            Ok(f)
         };
+        // Over every variable (outputs, nonlinear elements) …
+        let motion = |field: &Field| sparse_motion(field).map(|f| f.dense(n + m));
+        // … or as its terms (inertias and elements).
+        let terms = |field: &Field| sparse_motion(field).map(|f| f.terms);
         // weight·wᵢ·wⱼ must stay finite even when each factor is.
         let finite = |field: &Field, weight: f64, w: &[(usize, f64)]| -> Result<(), ModelError> {
             let big = w.iter().fold(0.0f64, |m, c| m.max(c.1.abs()));

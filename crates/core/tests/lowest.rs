@@ -96,14 +96,7 @@ fn a_uniform_chain_has_its_closed_form() {
     // n equal masses m on equal springs k, fixed at the base, free at the
     // top: ω_j² = 4k/m · sin²((2j − 1)π / (2(2n + 1))).
     let (n, k, mass) = (2000usize, 1e4, 2.0);
-    let mut t = String::from("format = \"bodyvib-model/1\"\ncoordinates = [\n");
-    for i in 0..n {
-        t += &format!("  {{ name = \"x{i}\" }},\n");
-    }
-    t += "]\ninputs = [{ name = \"base\", symbol = \"u\" }]\ninertias = [\n";
-    for i in 0..n {
-        t += &format!("  {{ value = {mass}, motion = \"x{i}\" }},\n");
-    }
+    let mut t = point_masses(n, mass, "base");
     t += "]\nelements = [\n  { stiffness = 1e4, stretch = \"x0 - u\" },\n";
     for i in 1..n {
         t += &format!(
@@ -313,19 +306,26 @@ fn sizes_that_disagree_are_refused() {
     );
 }
 
-/// A model of `n` unit masses on unit springs to the base, with `outputs`
-/// outputs.
-fn masses(n: usize, outputs: usize, extra: &str) -> String {
-    let mut t = String::from(
-        "format = \"bodyvib-model/1\"\ninputs = [{ name = \"seat\", symbol = \"u\" }]\ncoordinates = [\n",
+/// The start of a model of `n` masses of `mass` kg, coordinates x0…,
+/// moving with the input `input` (symbol u): up to its elements.
+fn point_masses(n: usize, mass: f64, input: &str) -> String {
+    let mut t = format!(
+        "format = \"bodyvib-model/1\"\ninputs = [{{ name = \"{input}\", symbol = \"u\" }}]\ncoordinates = [\n"
     );
     for i in 0..n {
         t += &format!("  {{ name = \"x{i}\" }},\n");
     }
     t += "]\ninertias = [\n";
     for i in 0..n {
-        t += &format!("  {{ value = 1, motion = \"x{i}\" }},\n");
+        t += &format!("  {{ value = {mass}, motion = \"x{i}\" }},\n");
     }
+    t
+}
+
+/// A model of `n` unit masses on unit springs to the base, with `outputs`
+/// outputs.
+fn masses(n: usize, outputs: usize, extra: &str) -> String {
+    let mut t = point_masses(n, 1.0, "seat");
     t += "]\nelements = [\n";
     for i in 0..n {
         t += &format!("  {{ stiffness = 1, stretch = \"x{i} - u\" }},\n");

@@ -82,19 +82,22 @@ pub fn run(cli: Cli) -> Result<()> {
 pub fn load(spec: &str) -> Result<(Model, System)> {
     let model = read(spec)?;
     let system = model.assemble()?;
+    warn(&model);
+    Ok((model, system))
+}
+
+/// The model's warnings, once it is assembled.
+fn warn(model: &Model) {
     for w in model.warnings() {
         eprintln!("bodyvib: warning: {w}");
     }
-    Ok((model, system))
 }
 
 /// As [`load`], the model assembled sparse (for its lowest modes).
 pub fn load_sparse(spec: &str) -> Result<(Model, bodyvib_core::system::SparseSystem)> {
     let model = read(spec)?;
     let system = model.assemble_sparse()?;
-    for w in model.warnings() {
-        eprintln!("bodyvib: warning: {w}");
-    }
+    warn(&model);
     Ok((model, system))
 }
 
